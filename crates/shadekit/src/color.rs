@@ -1,0 +1,99 @@
+//! Colour values and the sRGB transfer functions.
+//!
+//! Scene files hold colours as sRGB-encoded values (hex strings or float triples), exactly as a
+//! colour picker shows them. The `textbook` model uses those numbers as given; the `threejs`
+//! model decodes them to linear with [`srgb_to_linear`] and encodes the lit result with
+//! [`linear_to_srgb`], whose exponent is three.js's literal `0.41666` (SHADING.md §T1.3, §T5).
+
+use glam::Vec3;
+
+/// An RGB triple. What it means (sRGB-encoded or linear) is said where it is stored.
+pub type Rgb = Vec3;
+
+/// sRGB EOTF (decode), as three.js's CPU-side `SRGBToLinear`.
+pub fn srgb_to_linear(c: f32) -> f32 {
+    let c = c as f64;
+    let l = if c < 0.04045 { c * 0.0773993808 } else { (c * 0.9478672986 + 0.0521327014).powf(2.4) };
+    l as f32
+}
+
+/// sRGB OETF (encode), as three.js's shader `sRGBTransferOETF`: not clamped, exponent 0.41666.
+pub fn linear_to_srgb(c: f32) -> f32 {
+    if c <= 0.0031308 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(0.41666) - 0.055
+    }
+}
+
+/// Decodes each channel of an sRGB-encoded triple.
+pub fn srgb_to_linear_rgb(c: Rgb) -> Rgb {
+    Vec3::new(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z))
+}
+
+/// Encodes each channel of a linear triple.
+pub fn linear_to_srgb_rgb(c: Rgb) -> Rgb {
+    Vec3::new(linear_to_srgb(c.x), linear_to_srgb(c.y), linear_to_srgb(c.z))
+}
+
+/// The 8-bit quantisation used everywhere: clip to [0, 1], then `floor(255·c + 0.5)`.
+/// A non-finite value quantises to 0 (the renderer counts such pixels separately).
+pub fn quantize_u8(c: f32) -> u8 {
+    if !c.is_finite() {
+        return 0;
+    }
+    (c.clamp(0.0, 1.0) * 255.0 + 0.5).floor() as u8
+}
+
+/// Parses `#rrggbb` (case-insensitive) into an sRGB-encoded triple in 0–1.
+pub fn parse_hex(s: &str) -> Option<Rgb> {
+    let hex = s.strip_prefix('#')?;
+    if hex.len() != 6 || !hex.bytes().all(|b| b.is_ascii_hexdigit()) {
+        return None;
+    }
+    let v = u32::from_str_radix(hex, 16).ok()?;
+    Some(from_hex_u32(v))
+}
+
+/// A 24-bit `0xRRGGBB` integer (three.js JSON) as an sRGB-encoded triple in 0–1.
+pub fn from_hex_u32(v: u32) -> Rgb {
+    Vec3::new(((v >> 16) & 0xff) as f32 / 255.0, ((v >> 8) & 0xff) as f32 / 255.0, (v & 0xff) as f32 / 255.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decode_matches_three_js_reference_values() {
+        // SHADING.md §T1.1: 0x80 → 0.2158605, 0x11 → 0.0056054, 0xff → 1.
+        assert!((srgb_to_linear(128.0 / 255.0) - 0.2158605).abs() < 1e-6);
+        assert!((srgb_to_linear(17.0 / 255.0) - 0.0056054).abs() < 1e-6);
+        assert!((srgb_to_linear(1.0) - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn every_byte_round_trips_through_decode_and_encode() {
+        for b in 0..=255u32 {
+            let lin = srgb_to_linear(b as f32 / 255.0);
+            assert_eq!(quantize_u8(linear_to_srgb(lin)) as u32, b, "byte {b}");
+        }
+    }
+
+    #[test]
+    fn quantisation_rounds_half_up_and_clips() {
+        assert_eq!(quantize_u8(0.5 / 255.0), 1);
+        assert_eq!(quantize_u8(1.5), 255);
+        assert_eq!(quantize_u8(-0.2), 0);
+        assert_eq!(quantize_u8(f32::NAN), 0);
+    }
+
+    #[test]
+    fn hex_parsing() {
+        assert_eq!(parse_hex("#ff8000"), Some(Vec3::new(1.0, 128.0 / 255.0, 0.0)));
+        assert_eq!(parse_hex("#FF8000"), parse_hex("#ff8000"));
+        assert_eq!(parse_hex("ff8000"), None);
+        assert_eq!(parse_hex("#ff80"), None);
+        assert_eq!(parse_hex("#gg8000"), None);
+    }
+}

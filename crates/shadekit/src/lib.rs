@@ -1,0 +1,11 @@
+//! shadekit: a CPU renderer of the classic lighting and shading models.
+//!
+//! The pipeline, module by module: [`io`] loads a file into a [`scene::Scene`]; [`render`]
+//! prepares it (draw list, view-space lights) and runs the [`raster`] stages, which call the
+//! lighting models of [`shading`] for every visible pixel; [`image`] holds the resulting
+//! [`image::Frame`] and writes PNG and EXR files. Architecture: `shared/DESIGN.md`; maths:
+//! `shared/SHADING.md`.
+
+pub mod color;
+pub mod geometry;
+pub mod scene;
