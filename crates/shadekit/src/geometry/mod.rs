@@ -39,3 +39,6 @@ impl Mesh {
         self.positions.len()
     }
 }
+
+mod params;
+pub use params::*;
