@@ -9,3 +9,8 @@
 pub mod color;
 pub mod geometry;
 pub mod scene;
+pub mod shading;
+pub mod raster;
+pub mod image;
+pub mod io;
+pub mod render;

@@ -1,0 +1,243 @@
+//! Triangle setup: viewport mapping, snapping to 1/256 pixel, face culling, edge functions.
+//!
+//! Screen space here is the image's: x to the right, y **down**, pixel centres at (x + ½, y + ½).
+//! A triangle that is counter-clockwise in GL's y-up window space (front-facing) has a negative
+//! signed area in this space. After culling, every triangle is stored with positive area, and
+//! its edge functions are positive inside. Ties on an edge are broken with the top-left rule
+//! (in y-down space, for positive area: a *top* edge runs in +x with dy = 0, a *left* edge has
+//! dy < 0), so edges shared by two triangles are covered exactly once.
+
+use super::clip::{clip_triangle, ClipVertex, Clipped};
+use super::SUBPIXEL_ONE;
+use glam::{Vec3, Vec4};
+
+/// Which faces survive culling.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cull {
+    /// Keep front faces (counter-clockwise in window space).
+    Back,
+    /// Keep back faces.
+    Front,
+    None,
+}
+
+/// A triangle ready for the tile rasterizer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RasterTriangle {
+    /// Vertex positions, fixed point (1/256 px), y down; ordered for positive area.
+    pub x: [i32; 3],
+    pub y: [i32; 3],
+    /// Twice the signed area in fixed-point units squared; always > 0.
+    pub area: i64,
+    /// Window-space depth of each vertex, in [0, 1].
+    pub z: [f32; 3],
+    /// 1 / w_clip of each vertex (perspective correction).
+    pub inv_w: [f32; 3],
+    /// Barycentric coordinates of each vertex in the original (unclipped) triangle.
+    pub bary: [Vec3; 3],
+    /// Inclusive pixel bounds, clamped to the image: `[x0, y0, x1, y1]`.
+    pub bounds: [u32; 4],
+    /// The original triangle was back-facing (counts after a mirror flip).
+    pub back_facing: bool,
+    /// Draw index and triangle index within the draw.
+    pub draw: u32,
+    pub triangle: u32,
+}
+
+impl RasterTriangle {
+    /// Edge function `k` (the edge opposite vertex `k`) at a fixed-point point.
+    #[inline]
+    pub fn edge(&self, k: usize, px: i64, py: i64) -> i64 {
+        let (a, b) = ((k + 1) % 3, (k + 2) % 3);
+        let (ax, ay) = (self.x[a] as i64, self.y[a] as i64);
+        let (bx, by) = (self.x[b] as i64, self.y[b] as i64);
+        (bx - ax) * (py - ay) - (by - ay) * (px - ax)
+    }
+
+    /// 0 when edge `k` is a top or left edge (points on it are inside), else 1.
+    #[inline]
+    pub fn edge_bias(&self, k: usize) -> i64 {
+        let (a, b) = ((k + 1) % 3, (k + 2) % 3);
+        let dx = self.x[b] - self.x[a];
+        let dy = self.y[b] - self.y[a];
+        if (dy == 0 && dx > 0) || dy < 0 {
+            0
+        } else {
+            1
+        }
+    }
+
+    /// Screen-space barycentrics and perspective-correct barycentrics *in the original
+    /// triangle* at the centre of pixel (px, py).
+    pub fn interpolation_weights(&self, px: u32, py: u32) -> ([f32; 3], Vec3) {
+        let cx = px as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
+        let cy = py as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
+        let inv_area = 1.0 / self.area as f64;
+        let l = [self.edge(0, cx, cy) as f64 * inv_area, self.edge(1, cx, cy) as f64 * inv_area, self.edge(2, cx, cy) as f64 * inv_area];
+        let pw = [l[0] * self.inv_w[0] as f64, l[1] * self.inv_w[1] as f64, l[2] * self.inv_w[2] as f64];
+        let inv_sum = 1.0 / (pw[0] + pw[1] + pw[2]);
+        let mu = [(pw[0] * inv_sum) as f32, (pw[1] * inv_sum) as f32, (pw[2] * inv_sum) as f32];
+        let bary = self.bary[0] * mu[0] + self.bary[1] * mu[1] + self.bary[2] * mu[2];
+        ([l[0] as f32, l[1] as f32, l[2] as f32], bary)
+    }
+
+    /// Window depth at a pixel from its screen-space barycentrics (depth is affine on screen).
+    #[inline]
+    pub fn depth(&self, e: [i64; 3]) -> f32 {
+        ((e[0] as f64 * self.z[0] as f64 + e[1] as f64 * self.z[1] as f64 + e[2] as f64 * self.z[2] as f64) / self.area as f64) as f32
+    }
+}
+
+/// Maps clip space to the image.
+#[derive(Clone, Copy, Debug)]
+pub struct Viewport {
+    pub width: u32,
+    pub height: u32,
+}
+
+/// A projected vertex: fixed-point position and the values interpolated across the triangle.
+#[derive(Clone, Copy)]
+struct ScreenVertex {
+    x: i32,
+    y: i32,
+    z: f32,
+    inv_w: f32,
+    bary: Vec3,
+}
+
+impl Viewport {
+    fn project(&self, v: &ClipVertex) -> ScreenVertex {
+        let p = v.position;
+        let inv_w = 1.0 / p.w;
+        let (nx, ny, nz) = (p.x * inv_w, p.y * inv_w, p.z * inv_w);
+        let half_w = self.width as f32 * 0.5;
+        let half_h = self.height as f32 * 0.5;
+        // GL window x = (ndc + 1)·W/2 from the left; y from the bottom, flipped to rows from the top.
+        let wx = nx * half_w + half_w;
+        let wy = self.height as f32 - (ny * half_h + half_h);
+        let snap = |c: f32| (c as f64 * SUBPIXEL_ONE as f64).round() as i32;
+        ScreenVertex { x: snap(wx), y: snap(wy), z: nz * 0.5 + 0.5, inv_w, bary: v.bary }
+    }
+}
+
+/// Sets up one triangle given in clip space, appending 0 or more raster triangles to `out`.
+/// `mirrored` flips which winding counts as front (a world matrix with negative determinant).
+pub fn setup_triangle(clip: [Vec4; 3], viewport: &Viewport, cull: Cull, mirrored: bool, draw: u32, triangle: u32, out: &mut Vec<RasterTriangle>) {
+    let originals = [
+        ClipVertex { position: clip[0], bary: Vec3::X },
+        ClipVertex { position: clip[1], bary: Vec3::Y },
+        ClipVertex { position: clip[2], bary: Vec3::Z },
+    ];
+    let (poly, len) = match clip_triangle(clip) {
+        Clipped::Rejected => return,
+        Clipped::Inside => {
+            let mut p = [originals[0]; 9];
+            p[..3].copy_from_slice(&originals);
+            (p, 3)
+        }
+        Clipped::Polygon(p) => (p.vertices, p.len),
+    };
+    let mut sv = [viewport.project(&poly[0]); 9];
+    for i in 1..len {
+        sv[i] = viewport.project(&poly[i]);
+    }
+    // Signed area of the whole polygon decides the facing; fan pieces that disagree after
+    // snapping are slivers and are dropped.
+    let twice_area = |a: &ScreenVertex, b: &ScreenVertex, c: &ScreenVertex| {
+        (b.x as i64 - a.x as i64) * (c.y as i64 - a.y as i64) - (b.y as i64 - a.y as i64) * (c.x as i64 - a.x as i64)
+    };
+    let total: i64 = (1..len - 1).map(|i| twice_area(&sv[0], &sv[i], &sv[i + 1])).sum();
+    if total == 0 {
+        return;
+    }
+    // Negative area in y-down space = counter-clockwise in GL window space = front.
+    let back_facing = (total > 0) != mirrored;
+    let keep = match cull {
+        Cull::Back => !back_facing,
+        Cull::Front => back_facing,
+        Cull::None => true,
+    };
+    if !keep {
+        return;
+    }
+    for i in 1..len - 1 {
+        let (a, mut b, mut c) = (sv[0], sv[i], sv[i + 1]);
+        let mut area = twice_area(&a, &b, &c);
+        if area == 0 || (area > 0) != (total > 0) {
+            continue;
+        }
+        if area < 0 {
+            std::mem::swap(&mut b, &mut c);
+            area = -area;
+        }
+        let Some(bounds) = pixel_bounds(&[a, b, c], viewport) else { continue };
+        out.push(RasterTriangle {
+            x: [a.x, b.x, c.x],
+            y: [a.y, b.y, c.y],
+            area,
+            z: [a.z, b.z, c.z],
+            inv_w: [a.inv_w, b.inv_w, c.inv_w],
+            bary: [a.bary, b.bary, c.bary],
+            bounds,
+            back_facing,
+            draw,
+            triangle,
+        });
+    }
+}
+
+/// The pixels whose centres can lie inside the triangle, clamped to the image.
+fn pixel_bounds(v: &[ScreenVertex; 3], viewport: &Viewport) -> Option<[u32; 4]> {
+    let min_x = v.iter().map(|p| p.x as i64).min()?;
+    let max_x = v.iter().map(|p| p.x as i64).max()?;
+    let min_y = v.iter().map(|p| p.y as i64).min()?;
+    let max_y = v.iter().map(|p| p.y as i64).max()?;
+    let half = SUBPIXEL_ONE / 2;
+    // Pixel p has its centre at p·256 + 128: the first centre ≥ min is ceil((min − 128)/256).
+    let x0 = (min_x - half).div_euclid(SUBPIXEL_ONE) + i64::from((min_x - half).rem_euclid(SUBPIXEL_ONE) != 0);
+    let y0 = (min_y - half).div_euclid(SUBPIXEL_ONE) + i64::from((min_y - half).rem_euclid(SUBPIXEL_ONE) != 0);
+    let x1 = (max_x - half).div_euclid(SUBPIXEL_ONE);
+    let y1 = (max_y - half).div_euclid(SUBPIXEL_ONE);
+    let x0 = x0.max(0);
+    let y0 = y0.max(0);
+    let x1 = x1.min(viewport.width as i64 - 1);
+    let y1 = y1.min(viewport.height as i64 - 1);
+    if x0 > x1 || y0 > y1 {
+        return None;
+    }
+    Some([x0 as u32, y0 as u32, x1 as u32, y1 as u32])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ndc(x: f32, y: f32) -> Vec4 {
+        Vec4::new(x, y, 0.0, 1.0)
+    }
+
+    #[test]
+    fn counter_clockwise_in_ndc_is_front_facing() {
+        let vp = Viewport { width: 8, height: 8 };
+        let ccw = [ndc(-0.5, -0.5), ndc(0.5, -0.5), ndc(0.0, 0.5)];
+        let mut out = Vec::new();
+        setup_triangle(ccw, &vp, Cull::Back, false, 0, 0, &mut out);
+        assert_eq!(out.len(), 1);
+        assert!(!out[0].back_facing);
+        assert!(out[0].area > 0);
+        out.clear();
+        setup_triangle(ccw, &vp, Cull::Front, false, 0, 0, &mut out);
+        assert!(out.is_empty());
+        setup_triangle(ccw, &vp, Cull::Front, true, 0, 0, &mut out);
+        assert_eq!(out.len(), 1, "a mirrored draw flips the winding");
+    }
+
+    #[test]
+    fn bounds_cover_only_pixel_centres_inside_the_box() {
+        let vp = Viewport { width: 16, height: 16 };
+        let s = |p: f32| ScreenVertex { x: (p * 256.0) as i32, y: (p * 256.0) as i32, z: 0.0, inv_w: 1.0, bary: Vec3::X };
+        // From 0.5 (a centre) to 2.4: centres 0.5, 1.5 qualify → pixels 0..=1.
+        assert_eq!(pixel_bounds(&[s(0.5), s(2.4), s(1.0)], &vp), Some([0, 0, 1, 1]));
+        assert_eq!(pixel_bounds(&[s(0.6), s(1.4), s(1.0)], &vp), None);
+    }
+}

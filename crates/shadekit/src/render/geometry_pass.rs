@@ -1,0 +1,143 @@
+//! The per-frame geometry work: vertex stage, per-vertex lighting for Gouraud draws, triangle
+//! setup, and the per-face data of flat shading.
+//!
+//! Draws run in parallel; each keeps its triangles in index order, and the results are
+//! concatenated in draw order, so the triangle list — and with it the image — does not depend
+//! on the number of threads.
+
+use super::prepare::{Draw, Mode, Prepared};
+use crate::raster::setup::{setup_triangle, RasterTriangle, Viewport};
+use crate::raster::vertex::{transform, VertexOutput};
+use crate::scene::{LightingModel, Side};
+use crate::shading::{shade, Components, SurfacePoint};
+use glam::Vec3;
+use rayon::prelude::*;
+
+/// Vertex results of one draw.
+pub struct DrawVertices {
+    pub out: VertexOutput,
+    /// Per-vertex base colour (material colour ⊙ vertex colour); `None`: the material colour.
+    pub base_color: Option<Vec<Vec3>>,
+    /// Gouraud: lighting evaluated at each vertex with its normal (front) and negated (back).
+    pub gouraud_front: Option<Vec<Components>>,
+    pub gouraud_back: Option<Vec<Components>>,
+}
+
+/// What flat shading needs of the original triangle.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FaceData {
+    /// Unit geometric normal of the view-space triangle, oriented toward the viewer.
+    pub normal: Vec3,
+    /// Textbook flat: the colour components evaluated once at the centroid.
+    pub components: Components,
+}
+
+pub struct GeometryPass {
+    pub vertices: Vec<DrawVertices>,
+    pub triangles: Vec<RasterTriangle>,
+    /// Parallel to `triangles` (meaningful for flat draws only).
+    pub faces: Vec<FaceData>,
+}
+
+pub fn view_vector(orthographic: bool, p: Vec3) -> Vec3 {
+    if orthographic {
+        Vec3::Z
+    } else {
+        (-p).normalize_or_zero()
+    }
+}
+
+impl Prepared<'_> {
+    pub fn base_color(&self, draw: &Draw, verts: &DrawVertices, index: u32) -> Vec3 {
+        match &verts.base_color {
+            Some(c) => c[index as usize],
+            None => self.materials[draw.material].color,
+        }
+    }
+
+    fn vertex_stage(&self, draw: &Draw) -> DrawVertices {
+        let out = transform(&draw.mesh.positions, draw.mesh.normals.as_deref(), &draw.model_view, &self.projection, &draw.normal_matrix);
+        let color = self.materials[draw.material].color;
+        let base_color = draw.vertex_colors.then(|| match &draw.mesh.colors {
+            Some(cs) => cs.iter().map(|c| color * *c).collect(),
+            // three.js multiplies by the default generic attribute (0, 0, 0): black.
+            None => vec![Vec3::ZERO; draw.mesh.positions.len()],
+        });
+        let mut verts = DrawVertices { out, base_color, gouraud_front: None, gouraud_back: None };
+        if draw.mode == Mode::Gouraud {
+            let material = &self.materials[draw.material];
+            let normals = verts.out.view_normal.as_ref().expect("gouraud draws have normals");
+            let eval = |sign: f32| -> Vec<Components> {
+                (0..normals.len())
+                    .into_par_iter()
+                    .map(|i| {
+                        let position = verts.out.view_position[i];
+                        let point = SurfacePoint {
+                            position,
+                            normal: normals[i] * sign,
+                            view: view_vector(self.orthographic, position),
+                            base_color: self.base_color(draw, &verts, i as u32),
+                        };
+                        shade(self.model, material, &self.lights, &point)
+                    })
+                    .collect()
+            };
+            let front = (draw.side != Side::Back).then(|| eval(1.0));
+            let back = (draw.side != Side::Front).then(|| eval(-1.0));
+            verts.gouraud_front = front;
+            verts.gouraud_back = back;
+        }
+        verts
+    }
+
+    fn face_data(&self, draw: &Draw, verts: &DrawVertices, idx: [u32; 3]) -> FaceData {
+        let p = idx.map(|i| verts.out.view_position[i as usize]);
+        let centroid = (p[0] + p[1] + p[2]) / 3.0;
+        let mut normal = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+        let toward_viewer = if self.orthographic { normal.z } else { normal.dot(-centroid) };
+        if toward_viewer < 0.0 {
+            normal = -normal;
+        }
+        let mut face = FaceData { normal, components: Components::ZERO };
+        if self.model == LightingModel::Textbook && draw.mode == Mode::Flat {
+            let base = idx.iter().map(|&i| self.base_color(draw, verts, i)).sum::<Vec3>() / 3.0;
+            let point = SurfacePoint { position: centroid, normal, view: view_vector(self.orthographic, centroid), base_color: base };
+            face.components = shade(self.model, &self.materials[draw.material], &self.lights, &point);
+        }
+        face
+    }
+
+    fn setup_draw(&self, draw_index: usize, draw: &Draw, verts: &DrawVertices) -> (Vec<RasterTriangle>, Vec<FaceData>) {
+        let viewport = Viewport { width: self.width, height: self.height };
+        let indices = &draw.mesh.indices;
+        let mut tris = Vec::with_capacity(indices.len() / 3);
+        let mut faces = Vec::new();
+        let needs_face = draw.mode == Mode::Flat || draw.mode == Mode::Unlit && verts.out.view_normal.is_none();
+        for (t, idx) in indices.chunks_exact(3).enumerate() {
+            let idx = [idx[0], idx[1], idx[2]];
+            let clip = idx.map(|i| verts.out.clip[i as usize]);
+            let before = tris.len();
+            setup_triangle(clip, &viewport, draw.cull(), draw.mirrored, draw_index as u32, t as u32, &mut tris);
+            let added = tris.len() - before;
+            if added > 0 {
+                let face = if needs_face { self.face_data(draw, verts, idx) } else { FaceData::default() };
+                faces.extend(std::iter::repeat_n(face, added));
+            }
+        }
+        (tris, faces)
+    }
+
+    pub fn geometry_pass(&self) -> GeometryPass {
+        let vertices: Vec<DrawVertices> = self.draws.par_iter().map(|d| self.vertex_stage(d)).collect();
+        let per_draw: Vec<(Vec<RasterTriangle>, Vec<FaceData>)> =
+            self.draws.par_iter().zip(vertices.par_iter()).enumerate().map(|(i, (d, v))| self.setup_draw(i, d, v)).collect();
+        let total = per_draw.iter().map(|(t, _)| t.len()).sum();
+        let mut triangles = Vec::with_capacity(total);
+        let mut faces = Vec::with_capacity(total);
+        for (t, f) in per_draw {
+            triangles.extend(t);
+            faces.extend(f);
+        }
+        GeometryPass { vertices, triangles, faces }
+    }
+}

@@ -1,0 +1,75 @@
+//! Resolve: components → the final pixel and each AOV.
+//!
+//! textbook: `clip(a + d + s + e)` per channel, no transfer function. threejs: the linear sum is
+//! tone mapped, sRGB-encoded (exponent 0.41666) and clipped by the 8-bit write. A term AOV is
+//! that same chain applied to the term alone; the washout mask marks channels whose sum (linear,
+//! before tone mapping) exceeded 1 (SHADING.md §A.4).
+
+use super::pixel::Sample;
+use super::prepare::Prepared;
+use crate::color::{linear_to_srgb_rgb, quantize_u8};
+use crate::scene::LightingModel;
+use crate::shading::tonemap::tone_map;
+use glam::Vec3;
+
+/// An output value of one pixel.
+pub struct Resolved {
+    pub color: [u8; 3],
+    /// The final colour before encoding (tone mapped, not clipped): the EXR's value.
+    pub linear: Vec3,
+    pub terms: [[u8; 3]; 4],
+    pub washout: [u8; 3],
+    pub normal: [u8; 3],
+    pub depth16: u16,
+    pub finite: bool,
+}
+
+fn bytes(c: Vec3) -> [u8; 3] {
+    [quantize_u8(c.x), quantize_u8(c.y), quantize_u8(c.z)]
+}
+
+impl Prepared<'_> {
+    /// The output chain after lighting: tone map, then encode (threejs); identity (textbook).
+    fn output(&self, linear: Vec3) -> (Vec3, Vec3) {
+        match self.model {
+            LightingModel::Textbook => (linear, linear),
+            LightingModel::ThreeJs => {
+                let mapped = tone_map(self.tone_mapping, self.exposure, linear).unwrap_or(linear);
+                (mapped, linear_to_srgb_rgb(mapped))
+            }
+        }
+    }
+
+    pub fn resolve(&self, s: &Sample) -> Resolved {
+        let c = &s.components;
+        let sum = c.sum();
+        let (linear, encoded) = self.output(sum);
+        let finite = encoded.is_finite();
+        let term = |t: Vec3| bytes(self.output(t).1);
+        let over = |v: f32| if v > 1.0 { 255 } else { 0 };
+        let n = s.normal * 0.5 + Vec3::splat(0.5);
+        let depth = ((s.view_depth - self.near) / (self.far - self.near)).clamp(0.0, 1.0);
+        Resolved {
+            color: if finite { bytes(encoded) } else { [0; 3] },
+            linear,
+            terms: [term(c.ambient), term(c.diffuse), term(c.specular), term(c.emissive)],
+            washout: [over(sum.x), over(sum.y), over(sum.z)],
+            normal: bytes(n),
+            depth16: (depth * 65535.0 + 0.5).floor() as u16,
+            finite,
+        }
+    }
+
+    /// Background pixels show the background colour exactly (three.js clears to the hex).
+    pub fn background_bytes(&self) -> [u8; 3] {
+        bytes(self.background)
+    }
+
+    /// The background as a linear value for the EXR.
+    pub fn background_linear(&self) -> Vec3 {
+        match self.model {
+            LightingModel::Textbook => self.background,
+            LightingModel::ThreeJs => crate::color::srgb_to_linear_rgb(self.background),
+        }
+    }
+}

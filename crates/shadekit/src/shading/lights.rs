@@ -1,0 +1,188 @@
+//! Lights and materials prepared for shading: view space, the model's working colour space.
+//!
+//! The render stage builds one [`LightSet`] per frame and one [`SurfaceMaterial`] per material,
+//! so that the per-pixel code does no colour conversion and no matrix work. Vectors are
+//! computed in f64 from the world-space scene and stored as f32, as three.js computes its light
+//! uniforms on the CPU in double precision and uploads floats.
+
+use crate::color::{srgb_to_linear_rgb, Rgb};
+use crate::scene::{LightKind, LightingModel, Material, MaterialKind, Scene};
+use glam::{DMat4, DVec3, Vec3};
+
+/// A material's parameters in the working space of a model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceMaterial {
+    pub kind: MaterialKind,
+    /// Base (diffuse) colour.
+    pub color: Vec3,
+    /// `emissive · emissiveIntensity`.
+    pub emissive: Vec3,
+    pub specular: Vec3,
+    /// three.js uses `max(shininess, 1e-4)`; the textbook model uses the value as given.
+    pub shininess: f32,
+    pub ka: f32,
+    pub kd: f32,
+    pub ks: f32,
+}
+
+impl SurfaceMaterial {
+    pub fn new(m: &Material, model: LightingModel) -> Self {
+        let conv = |c: Rgb| match model {
+            LightingModel::Textbook => c,
+            LightingModel::ThreeJs => srgb_to_linear_rgb(c),
+        };
+        SurfaceMaterial {
+            kind: m.kind,
+            color: conv(m.color),
+            emissive: conv(m.emissive) * m.emissive_intensity,
+            specular: conv(m.specular),
+            shininess: match model {
+                LightingModel::Textbook => m.shininess,
+                LightingModel::ThreeJs => m.shininess.max(1e-4),
+            },
+            ka: m.ka,
+            kd: m.kd,
+            ks: m.ks,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HemisphereLight {
+    pub sky: Vec3,
+    pub ground: Vec3,
+    /// Unit direction toward the sky, view space.
+    pub direction: Vec3,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DirectionalLight {
+    pub color: Vec3,
+    /// Unit vector toward the light, view space.
+    pub direction: Vec3,
+}
+
+/// The falloff of a point or spot light, as the model reads it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Falloff {
+    /// threejs: `1 / max(d^decay, 0.01)`, windowed by `distance` when > 0.
+    Physical { distance: f32, decay: f32 },
+    /// textbook: `1 / (k_c + k_l·d + k_q·d²)`.
+    Polynomial([f32; 3]),
+}
+
+impl Falloff {
+    pub fn at(&self, d: f32) -> f32 {
+        match *self {
+            Falloff::Physical { distance, decay } => {
+                let mut a = 1.0 / d.powf(decay).max(0.01);
+                if distance > 0.0 {
+                    let r = d / distance;
+                    let w = (1.0 - r * r * r * r).clamp(0.0, 1.0);
+                    a *= w * w;
+                }
+                a
+            }
+            Falloff::Polynomial([kc, kl, kq]) => 1.0 / (kc + kl * d + kq * d * d),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointLight {
+    pub color: Vec3,
+    /// View-space position.
+    pub position: Vec3,
+    pub falloff: Falloff,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpotLight {
+    pub color: Vec3,
+    pub position: Vec3,
+    /// Unit axis from the target toward the light, view space.
+    pub direction: Vec3,
+    pub cone_cos: f32,
+    pub penumbra_cos: f32,
+    pub falloff: Falloff,
+}
+
+/// Every light of a scene, in view space, colours times intensity in the working space.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LightSet {
+    /// Sum of the ambient lights.
+    pub ambient: Vec3,
+    pub hemispheres: Vec<HemisphereLight>,
+    pub directionals: Vec<DirectionalLight>,
+    pub points: Vec<PointLight>,
+    pub spots: Vec<SpotLight>,
+}
+
+impl LightSet {
+    /// Puts the scene's lights into the view space of `view` (world → view).
+    pub fn new(scene: &Scene, view: &DMat4, model: LightingModel) -> Self {
+        let mut set = LightSet::default();
+        let to_dir = |d: DVec3| view.transform_vector3(d).normalize_or_zero().as_vec3();
+        let to_point = |p: DVec3| view.transform_point3(p).as_vec3();
+        for light in &scene.lights {
+            let conv = |c: Rgb| match model {
+                LightingModel::Textbook => c,
+                LightingModel::ThreeJs => srgb_to_linear_rgb(c),
+            };
+            let color = conv(light.color) * light.intensity;
+            let falloff = |distance: f32, decay: f32, attenuation: [f32; 3]| match model {
+                LightingModel::Textbook => Falloff::Polynomial(attenuation),
+                LightingModel::ThreeJs => Falloff::Physical { distance, decay },
+            };
+            match &light.kind {
+                LightKind::Ambient => set.ambient += color,
+                LightKind::Hemisphere { ground, position } => set.hemispheres.push(HemisphereLight {
+                    sky: color,
+                    ground: conv(*ground) * light.intensity,
+                    direction: to_dir(*position),
+                }),
+                LightKind::Directional { position, target } => {
+                    set.directionals.push(DirectionalLight { color, direction: to_dir(*position - *target) })
+                }
+                LightKind::Point { position, distance, decay, attenuation } => set.points.push(PointLight {
+                    color,
+                    position: to_point(*position),
+                    falloff: falloff(*distance, *decay, *attenuation),
+                }),
+                LightKind::Spot { position, target, angle, penumbra, distance, decay, attenuation } => {
+                    let angle = (*angle as f64).to_radians();
+                    set.spots.push(SpotLight {
+                        color,
+                        position: to_point(*position),
+                        direction: to_dir(*position - *target),
+                        cone_cos: angle.cos() as f32,
+                        penumbra_cos: (angle * (1.0 - *penumbra as f64)).cos() as f32,
+                        falloff: falloff(*distance, *decay, *attenuation),
+                    })
+                }
+            }
+        }
+        set
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn physical_falloff_is_inverse_square_floored_and_windowed() {
+        let f = Falloff::Physical { distance: 0.0, decay: 2.0 };
+        assert!((f.at(2.0) - 0.25).abs() < 1e-7);
+        assert_eq!(f.at(0.01), 100.0); // max(d², 0.01) floors the gain at 100
+        let w = Falloff::Physical { distance: 4.0, decay: 0.0 };
+        assert_eq!(w.at(4.0), 0.0);
+        assert!((w.at(2.0) - (1.0f32 - 1.0 / 16.0).powi(2)).abs() < 1e-7);
+    }
+
+    #[test]
+    fn polynomial_falloff() {
+        assert_eq!(Falloff::Polynomial([1.0, 0.0, 0.0]).at(7.0), 1.0);
+        assert!((Falloff::Polynomial([1.0, 0.5, 0.25]).at(2.0) - 1.0 / 3.0).abs() < 1e-7);
+    }
+}
