@@ -1,0 +1,92 @@
+//! Command-line arguments (clap). Options are order-independent; values are validated here
+//! (size format, AOV names, thread count) so a typo is a usage error, exit code 2.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use shadekit::image::Aov;
+use shadekit::scene::LightingModel;
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(name = "shadekit", version, about = "Render 3D scenes with the classic lighting and shading models, no GPU")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Render a scene to a PNG (and optionally AOVs and an EXR).
+    Render(RenderArgs),
+    /// Print what a scene contains: objects, triangles, lights, materials.
+    Info(InfoArgs),
+}
+
+#[derive(Args)]
+pub struct RenderArgs {
+    /// Scene file (native JSON).
+    pub input: PathBuf,
+    /// Output PNG (8-bit sRGB).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Image size WxH, overriding the scene's.
+    #[arg(long, value_parser = parse_size)]
+    pub size: Option<[u32; 2]>,
+    /// Lighting model, overriding the scene's.
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
+    /// AOVs to write next to the output as <stem>.<aov>.png: ambient, diffuse, specular,
+    /// emissive, normal, depth, washout (comma-separated).
+    #[arg(long, value_delimiter = ',', value_parser = parse_aov)]
+    pub aov: Vec<Aov>,
+    /// Render threads (default: all cores).
+    #[arg(long, value_parser = parse_threads)]
+    pub threads: Option<usize>,
+    /// Also write a linear float EXR with the AOVs as layers.
+    #[arg(long)]
+    pub exr: Option<PathBuf>,
+}
+
+#[derive(Args)]
+pub struct InfoArgs {
+    /// Scene file.
+    pub input: PathBuf,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ModelArg {
+    Textbook,
+    Threejs,
+}
+
+impl From<ModelArg> for LightingModel {
+    fn from(m: ModelArg) -> Self {
+        match m {
+            ModelArg::Textbook => LightingModel::Textbook,
+            ModelArg::Threejs => LightingModel::ThreeJs,
+        }
+    }
+}
+
+fn parse_size(s: &str) -> Result<[u32; 2], String> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("expected WxH (e.g. 800x600), got {s:?}"))?;
+    let parse = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("expected WxH with whole numbers, got {s:?}"));
+    let (w, h) = (parse(w)?, parse(h)?);
+    if w == 0 || h == 0 {
+        return Err(format!("image size must be at least 1x1, got {s:?}"));
+    }
+    Ok([w, h])
+}
+
+fn parse_aov(s: &str) -> Result<Aov, String> {
+    Aov::from_name(s.trim()).ok_or_else(|| {
+        let names: Vec<&str> = Aov::ALL.iter().map(|a| a.name()).collect();
+        format!("unknown AOV {s:?} (expected one of {})", names.join(", "))
+    })
+}
+
+fn parse_threads(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if (1..=1024).contains(&n) => Ok(n),
+        _ => Err(format!("expected a thread count from 1 to 1024, got {s:?}")),
+    }
+}
