@@ -40,5 +40,20 @@ impl Mesh {
     }
 }
 
+mod box_geometry;
+mod cylinder;
+mod jsmath;
+mod normals;
 mod params;
+mod plane;
+mod polyhedron;
+mod sphere;
+mod torus_knot;
+mod validate;
+
+#[cfg(test)]
+mod test_support;
+
+pub use normals::{compute_vertex_normals, face_normal};
 pub use params::*;
+pub use validate::MeshError;
