@@ -1,0 +1,149 @@
+//! Loaders: the only code that reads bytes from outside and turns them into a [`Scene`].
+//!
+//! [`load`] reads a file (size-checked against [`Limits::max_input_bytes`] before it is read)
+//! and picks the loader from the extension, or from the content when the extension says
+//! nothing: native JSON scenes (DESIGN.md §4) now; three.js JSON, glTF/GLB and OBJ are
+//! recognised and refused with a clear "not supported yet" error until their loaders land.
+//! Everything a loader returns is validated (finite numbers, indices in range, references
+//! resolved, limits respected), and every failure is a [`LoadError`] naming the file and the
+//! place. No input makes this code panic.
+
+pub mod error;
+pub mod limits;
+mod native;
+pub mod paths;
+
+pub use error::LoadError;
+pub use limits::Limits;
+
+use crate::scene::Scene;
+use serde_json::Value;
+use std::io::Read;
+use std::path::Path;
+
+/// The formats [`load`] tells apart.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Format {
+    Json,
+    Gltf,
+    Glb,
+    Obj,
+}
+
+/// Loads a scene or model file.
+pub fn load(path: &Path, limits: &Limits) -> Result<Scene, LoadError> {
+    let bytes = read_limited(path, limits)?;
+    let format = match extension(path).as_deref() {
+        Some("json") => Format::Json,
+        Some("gltf") => Format::Gltf,
+        Some("glb") => Format::Glb,
+        Some("obj") => Format::Obj,
+        other => sniff(&bytes).ok_or_else(|| LoadError::File {
+            file: path.to_path_buf(),
+            message: match other {
+                Some(ext) => {
+                    format!("unknown file type \".{ext}\" (expected .json, .gltf, .glb or .obj)")
+                }
+                None => "unknown file type (expected .json, .gltf, .glb or .obj)".into(),
+            },
+        })?,
+    };
+    let unsupported = |what: &str| LoadError::File {
+        file: path.to_path_buf(),
+        message: format!("{what} are not supported yet"),
+    };
+    match format {
+        Format::Gltf | Format::Glb => Err(unsupported("glTF files")),
+        Format::Obj => Err(unsupported("OBJ files")),
+        Format::Json => {
+            let text = String::from_utf8(bytes).map_err(|e| LoadError::File {
+                file: path.to_path_buf(),
+                message: format!(
+                    "not valid UTF-8 text (byte {})",
+                    e.utf8_error().valid_up_to()
+                ),
+            })?;
+            let value = parse_json(&text, path)?;
+            if is_three_js_object(&value) {
+                return Err(unsupported("three.js JSON scenes"));
+            }
+            native_from_value(&value, path, limits)
+        }
+    }
+}
+
+/// Parses a native JSON scene (DESIGN.md §4) from text; `file` names it in errors and anchors
+/// the paths it refers to.
+pub fn parse_native(text: &str, file: &Path, limits: &Limits) -> Result<Scene, LoadError> {
+    limits
+        .check_input_bytes(text.len() as u64)
+        .map_err(|message| LoadError::File {
+            file: file.to_path_buf(),
+            message,
+        })?;
+    let value = parse_json(text, file)?;
+    native_from_value(&value, file, limits)
+}
+
+fn native_from_value(value: &Value, file: &Path, limits: &Limits) -> Result<Scene, LoadError> {
+    native::parse(value, file, limits).map_err(|e| LoadError::Invalid {
+        file: file.to_path_buf(),
+        pointer: e.pointer,
+        message: e.message,
+    })
+}
+
+fn parse_json(text: &str, file: &Path) -> Result<Value, LoadError> {
+    // A UTF-8 byte-order mark is not JSON, but editors write one; columns count from after it.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    serde_json::from_str(text).map_err(|e| LoadError::syntax(file, text, &e))
+}
+
+/// three.js's `Object3D.toJSON()` output: `metadata.type == "Object"`.
+fn is_three_js_object(value: &Value) -> bool {
+    value
+        .get("metadata")
+        .and_then(|m| m.get("type"))
+        .and_then(Value::as_str)
+        == Some("Object")
+}
+
+fn extension(path: &Path) -> Option<String> {
+    path.extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+}
+
+/// The format from the first bytes: GLB's magic, or JSON's opening brace.
+fn sniff(bytes: &[u8]) -> Option<Format> {
+    if bytes.starts_with(b"glTF") {
+        return Some(Format::Glb);
+    }
+    let text = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    match text.iter().find(|b| !b.is_ascii_whitespace()) {
+        Some(b'{') => Some(Format::Json),
+        _ => None,
+    }
+}
+
+/// Reads a whole file, refusing it (before and while reading) when it passes the input limit.
+fn read_limited(path: &Path, limits: &Limits) -> Result<Vec<u8>, LoadError> {
+    let io_err = |source| LoadError::Io {
+        file: path.to_path_buf(),
+        source,
+    };
+    let too_large = |message| LoadError::File {
+        file: path.to_path_buf(),
+        message,
+    };
+    let file = std::fs::File::open(path).map_err(io_err)?;
+    let len = file.metadata().map_err(io_err)?.len();
+    limits.check_input_bytes(len).map_err(too_large)?;
+    let mut bytes = Vec::with_capacity(len as usize);
+    file.take(limits.max_input_bytes.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(io_err)?;
+    limits
+        .check_input_bytes(bytes.len() as u64)
+        .map_err(too_large)?;
+    Ok(bytes)
+}

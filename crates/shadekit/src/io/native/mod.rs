@@ -1,0 +1,49 @@
+//! The native JSON scene format of DESIGN.md §4: a parsed `serde_json::Value` → [`Scene`].
+//!
+//! Split by topic: [`reader`] is the strict, pointer-tracking accessor layer; `scene` reads the
+//! top level, the camera and the lights; `materials`, `geometry` and `objects` read their parts.
+//! All of them share one [`Ctx`] that carries the file (for the path policy) and the running
+//! totals that the [`Limits`] bound (vertices, triangles, nodes), so every size is checked before
+//! the memory for it is allocated.
+
+pub(crate) mod reader;
+
+mod geometry;
+mod materials;
+mod objects;
+mod scene;
+
+use crate::io::Limits;
+use crate::scene::Scene;
+use reader::{At, Res};
+use serde_json::Value;
+use std::path::Path;
+
+/// State shared by the parts of one load.
+pub(crate) struct Ctx<'a> {
+    /// The scene file; references to other files resolve against its folder.
+    pub file: &'a Path,
+    pub limits: &'a Limits,
+    /// Vertices and triangles of the meshes built so far.
+    pub vertices: u64,
+    pub triangles: u64,
+    /// Nodes read so far.
+    pub nodes: usize,
+}
+
+/// Reads a whole native scene from its parsed JSON.
+pub(crate) fn parse(value: &Value, file: &Path, limits: &Limits) -> Res<Scene> {
+    let mut ctx = Ctx {
+        file,
+        limits,
+        vertices: 0,
+        triangles: 0,
+        nodes: 0,
+    };
+    scene::parse_scene(&At::root(value), &mut ctx)
+}
+
+/// Degrees (as the file holds them) to radians, as `deg / 180 · π`: exact for 90, 180 and 360.
+pub(crate) fn deg_to_rad(deg: f64) -> f64 {
+    deg / 180.0 * std::f64::consts::PI
+}
