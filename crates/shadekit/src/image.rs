@@ -171,7 +171,7 @@ fn atomic_write(path: &Path, write: impl FnOnce(fs::File) -> Result<(), String>)
     let tmp = dir.join(format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id()));
     let result = fs::File::create(&tmp)
         .map_err(|e| e.to_string())
-        .and_then(|file| write(file))
+        .and_then(write)
         .and_then(|_| fs::OpenOptions::new().append(true).open(&tmp).and_then(|mut f| f.flush()).map_err(|e| e.to_string()))
         .and_then(|_| fs::rename(&tmp, path).map_err(|e| e.to_string()));
     if let Err(message) = result {

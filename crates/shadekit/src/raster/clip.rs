@@ -41,7 +41,8 @@ fn outcode(v: Vec4) -> u8 {
     (0..6).fold(0, |code, p| if distance(p, v) < 0.0 { code | 1 << p } else { code })
 }
 
-/// What clipping made of a triangle.
+/// What clipping made of a triangle. Returned by value: the polygon lives on the stack.
+#[allow(clippy::large_enum_variant)]
 pub enum Clipped {
     /// Entirely outside one plane.
     Rejected,

@@ -12,7 +12,7 @@ use super::{spot_factor, Components, SurfacePoint};
 use crate::scene::MaterialKind;
 use glam::Vec3;
 
-const RECIPROCAL_PI: f32 = 0.318_309_886_183_790_7;
+const RECIPROCAL_PI: f32 = std::f32::consts::FRAC_1_PI;
 
 /// `F_Schlick(f0, f90 = 1, dotVH)` in three.js's exp2 form.
 fn fresnel(f0: Vec3, vh: f32) -> Vec3 {
@@ -96,6 +96,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::approx_constant)] // 0.318310 is the figure SHADING.md quotes
     fn lambert_head_on_is_one_over_pi_byte_153() {
         let c = head_on(MaterialKind::Lambert);
         assert!((c.diffuse.x - 0.318310).abs() < 1e-6);
