@@ -87,13 +87,20 @@ pub fn prepare<'s>(scene: &'s Scene, size: [u32; 2]) -> Result<Prepared<'s>, Ren
     let (near, far) = camera.near_far();
     let materials: Vec<SurfaceMaterial> = scene.materials.iter().map(|m| SurfaceMaterial::new(m, scene.model)).collect();
     let mut draws = Vec::new();
-    let mut bad_reference = None;
+    let mut problem = None;
     scene.visit(|node, world| {
         let Some(g) = node.geometry else { return };
+        let name = || node.name.clone().unwrap_or_else(|| "(unnamed)".into());
         let (Some(mesh), Some(material)) = (scene.geometries.get(g), scene.materials.get(node.material)) else {
-            bad_reference = Some(node.name.clone().unwrap_or_default());
+            problem = Some(format!("object {} refers to a missing geometry or material", name()));
             return;
         };
+        if material.transparent && material.opacity < 1.0 {
+            // The transparent pass (DESIGN.md §3, step 8) is not built yet: refuse rather than
+            // draw it opaque.
+            problem.get_or_insert(format!("object {}: transparent materials (opacity < 1) are not supported yet", name()));
+            return;
+        }
         let mv = view * *world;
         let normal_matrix = DMat3::from_mat4(mv).inverse().transpose();
         let mode = match (material.is_lit(), &mesh.normals, material.shading) {
@@ -113,8 +120,8 @@ pub fn prepare<'s>(scene: &'s Scene, size: [u32; 2]) -> Result<Prepared<'s>, Ren
             vertex_colors: material.vertex_colors,
         });
     });
-    if let Some(name) = bad_reference {
-        return Err(RenderError::Unsupported(format!("object {name:?} refers to a missing geometry or material")));
+    if let Some(problem) = problem {
+        return Err(RenderError::Unsupported(problem));
     }
     Ok(Prepared {
         width,
