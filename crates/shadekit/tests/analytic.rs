@@ -143,3 +143,40 @@ fn background_outside_the_sphere() {
     let frame = render(&scene, &RenderOptions::default()).unwrap();
     assert_eq!(frame.pixel(0, 0), [51, 102, 153]);
 }
+
+#[test]
+fn normal_and_depth_aovs_match_the_sphere() {
+    use shadekit::image::{Aov, Pixels};
+    let options = RenderOptions { aovs: vec![Aov::Normal, Aov::Depth], ..Default::default() };
+    let frame = render(&sphere_scene(LightingModel::Textbook), &options).unwrap();
+    let (Some(Pixels::Rgb8(normal)), Some(Pixels::Gray16(depth))) = (frame.aov(Aov::Normal), frame.aov(Aov::Depth)) else {
+        panic!("AOVs missing")
+    };
+    let pixel = 2.0 * EXTENT / SIZE as f64;
+    let mut checked = 0;
+    for y in (0..SIZE).step_by(3) {
+        for x in (0..SIZE).step_by(3) {
+            let cx = -EXTENT + (x as f64 + 0.5) * pixel;
+            let cy = EXTENT - (y as f64 + 0.5) * pixel;
+            let i = (y * SIZE + x) as usize;
+            if cx * cx + cy * cy > 0.9 {
+                if cx * cx + cy * cy > 1.1 {
+                    assert_eq!(depth[i], 0, "background depth is 0");
+                    assert_eq!(&normal[i * 3..i * 3 + 3], &[0, 0, 0], "background normal is 0");
+                }
+                continue;
+            }
+            let z = (1.0 - cx * cx - cy * cy).sqrt();
+            // View space: the camera sits at z = 5 looking down −Z, so the normal is unchanged.
+            let want_n = [cx, cy, z].map(|c| ((c / 2.0 + 0.5) * 255.0 + 0.5).floor() as i32);
+            for c in 0..3 {
+                assert!((normal[i * 3 + c] as i32 - want_n[c]).abs() <= 1, "normal at ({x},{y})");
+            }
+            // Depth: view-space distance along −Z, near 0.1 → 0, far 10 → 65535.
+            let want_d = ((5.0 - z - 0.1) / 9.9 * 65535.0 + 0.5).floor() as i32;
+            assert!((depth[i] as i32 - want_d).abs() <= 2, "depth at ({x},{y}): {} vs {want_d}", depth[i]);
+            checked += 1;
+        }
+    }
+    assert!(checked > 1000);
+}
