@@ -10,6 +10,11 @@ use std::fs;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+/// Largest image side the renderer accepts (DESIGN.md §4 limits; loaders check the same).
+pub const MAX_IMAGE_SIDE: u32 = 16384;
+/// Largest image area, pixels (64 M = 64·2²⁰: an 8192 × 8192 image fits).
+pub const MAX_IMAGE_PIXELS: u64 = 64 << 20;
+
 /// The arbitrary output variables a render can produce besides the final image.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Aov {

@@ -32,8 +32,8 @@ pub struct Limits {
 impl Default for Limits {
     fn default() -> Self {
         Limits {
-            max_image_side: 16384,
-            max_image_pixels: 64 << 20,
+            max_image_side: crate::image::MAX_IMAGE_SIDE as u64,
+            max_image_pixels: crate::image::MAX_IMAGE_PIXELS,
             max_lights: 256,
             max_vertices: 50_000_000,
             max_triangles: 50_000_000,

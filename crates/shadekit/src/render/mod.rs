@@ -12,9 +12,8 @@ mod prepare;
 mod resolve;
 
 pub use auto_camera::auto_camera;
-pub use prepare::{MAX_PIXELS, MAX_SIDE};
 
-use crate::image::{Aov, FloatLayer, Frame, Pixels, RenderReport};
+use crate::image::{Aov, FloatLayer, Frame, Pixels, RenderReport, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 use crate::raster::bin::Bins;
 use crate::raster::tile::{TileVisibility, NO_TRIANGLE};
 use crate::scene::Scene;
@@ -36,7 +35,7 @@ pub struct RenderOptions {
 
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
-    #[error("image size {width}x{height} is out of range (1 to {MAX_SIDE} a side, at most {MAX_PIXELS} pixels)")]
+    #[error("image size {width}x{height} is out of range (1 to {MAX_IMAGE_SIDE} a side, at most {MAX_IMAGE_PIXELS} pixels)")]
     ImageSize { width: u32, height: u32 },
     #[error("{0}")]
     Unsupported(String),

@@ -8,6 +8,7 @@
 use super::auto_camera::auto_camera;
 use super::RenderError;
 use crate::geometry::Mesh;
+use crate::image::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 use crate::raster::setup::Cull;
 use crate::scene::{LightingModel, MaterialKind, Scene, Shading, Side, ToneMapping};
 use crate::shading::{tonemap, LightSet, SurfaceMaterial};
@@ -61,13 +62,10 @@ pub struct Prepared<'s> {
     pub draws: Vec<Draw<'s>>,
 }
 
-/// Image sides and pixel counts beyond these are refused (DESIGN.md §4 limits).
-pub const MAX_SIDE: u32 = 16384;
-pub const MAX_PIXELS: u64 = 64 * 1024 * 1024;
 
 pub fn prepare<'s>(scene: &'s Scene, size: [u32; 2]) -> Result<Prepared<'s>, RenderError> {
     let [width, height] = size;
-    if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE || width as u64 * height as u64 > MAX_PIXELS {
+    if width == 0 || height == 0 || width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE || width as u64 * height as u64 > MAX_IMAGE_PIXELS {
         return Err(RenderError::ImageSize { width, height });
     }
     if !tonemap::is_supported(scene.tone_mapping) {
