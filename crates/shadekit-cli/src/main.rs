@@ -72,7 +72,12 @@ fn run_render(args: RenderArgs) -> Result<(), Failure> {
     if let Some(model) = args.model {
         scene.model = model.into();
     }
-    let options = RenderOptions { size: args.size, threads: args.threads, aovs: args.aov.clone(), float_layers: args.exr.is_some() };
+    let options = RenderOptions {
+        size: args.size,
+        threads: args.threads,
+        aovs: args.aov.clone(),
+        float_layers: args.exr.is_some(),
+    };
     let renderer = Renderer::new(&scene, options).map_err(|e| match e {
         RenderError::Threads { .. } => Failure::Other(e.into()),
         other => Failure::BadInput(format!("{}: {other}", args.input.display())),
@@ -119,7 +124,13 @@ fn run_info(args: InfoArgs) -> Result<(), Failure> {
     println!("file:      {}", args.input.display());
     println!("model:     {model}");
     println!("size:      {}x{}", scene.size[0], scene.size[1]);
-    println!("camera:    {}", scene.camera.map(|c| if c.is_orthographic() { "OrthographicCamera" } else { "PerspectiveCamera" }).unwrap_or("automatic"));
+    println!(
+        "camera:    {}",
+        scene
+            .camera
+            .map(|c| if c.is_orthographic() { "OrthographicCamera" } else { "PerspectiveCamera" })
+            .unwrap_or("automatic")
+    );
     println!("objects:   {objects} ({meshes} meshes)");
     println!("triangles: {triangles}");
     println!("vertices:  {vertices}");
@@ -144,4 +155,3 @@ fn light_name(kind: &shadekit::scene::LightKind) -> &'static str {
         Spot { .. } => "SpotLight",
     }
 }
-

@@ -42,7 +42,16 @@ fn render_writes_the_png_and_aovs_beside_it() {
     fs::create_dir_all(dir.join("out")).unwrap();
     let out = dir.join("out/frame.png");
     // Options after the input and before it: order does not matter.
-    let o = shadekit(&["render", "--aov", "diffuse,depth,washout", scene.to_str().unwrap(), "--size", "40x30", "-o", out.to_str().unwrap()]);
+    let o = shadekit(&[
+        "render",
+        "--aov",
+        "diffuse,depth,washout",
+        scene.to_str().unwrap(),
+        "--size",
+        "40x30",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let (w, h, _) = shadekit::image::read_png_rgb8(&out).unwrap();
     assert_eq!((w, h), (40, 30), "--size overrides the scene's size");
@@ -51,7 +60,8 @@ fn render_writes_the_png_and_aovs_beside_it() {
     let depth = fs::read(dir.join("out/frame.depth.png")).unwrap();
     assert_eq!(&depth[1..4], b"PNG");
     // No temporary files are left behind.
-    let names: Vec<String> = fs::read_dir(dir.join("out")).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let names: Vec<String> =
+        fs::read_dir(dir.join("out")).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
     assert_eq!(names.len(), 4, "{names:?}");
 }
 
@@ -63,10 +73,21 @@ fn exr_holds_the_final_image_and_the_aov_layers() {
     fs::write(&scene, GOOD).unwrap();
     let png = dir.join("a.png");
     let exr_path = dir.join("a.exr");
-    let o = shadekit(&["render", scene.to_str().unwrap(), "-o", png.to_str().unwrap(), "--exr", exr_path.to_str().unwrap()]);
+    let o = shadekit(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+        "--exr",
+        exr_path.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let image = read_all_flat_layers_from_file(&exr_path).unwrap();
-    let names: Vec<String> = image.layer_data.iter().map(|l| l.attributes.layer_name.as_ref().map(|t| t.to_string()).unwrap_or_default()).collect();
+    let names: Vec<String> = image
+        .layer_data
+        .iter()
+        .map(|l| l.attributes.layer_name.as_ref().map(|t| t.to_string()).unwrap_or_default())
+        .collect();
     for expected in ["rgb", "ambient", "diffuse", "specular", "emissive", "normal", "depth"] {
         assert!(names.iter().any(|n| n == expected), "layer {expected} missing from {names:?}");
     }
@@ -82,7 +103,9 @@ fn model_override_changes_the_image() {
     let a = dir.join("a.png");
     let b = dir.join("b.png");
     assert!(shadekit(&["render", scene.to_str().unwrap(), "-o", a.to_str().unwrap()]).status.success());
-    assert!(shadekit(&["render", scene.to_str().unwrap(), "-o", b.to_str().unwrap(), "--model", "textbook"]).status.success());
+    assert!(shadekit(&["render", scene.to_str().unwrap(), "-o", b.to_str().unwrap(), "--model", "textbook"])
+        .status
+        .success());
     assert_ne!(fs::read(a).unwrap(), fs::read(b).unwrap());
 }
 
@@ -141,7 +164,12 @@ fn wrong_type() {
 
 #[test]
 fn missing_material() {
-    expect_bad_input("missing-material", r#"{ "objects": [ { "geometry": { "type": "BoxGeometry" }, "material": "nope" } ] }"#, &[], &["/objects/0/material", "nope"]);
+    expect_bad_input(
+        "missing-material",
+        r#"{ "objects": [ { "geometry": { "type": "BoxGeometry" }, "material": "nope" } ] }"#,
+        &[],
+        &["/objects/0/material", "nope"],
+    );
 }
 
 #[test]
@@ -151,12 +179,22 @@ fn nan_in_a_position() {
 
 #[test]
 fn infinity_in_a_position() {
-    expect_bad_input("infinity", r#"{ "objects": [ { "position": [1e999, 0, 0] } ] }"#, &[], &["scene.json:1:", "out of range"]);
+    expect_bad_input(
+        "infinity",
+        r#"{ "objects": [ { "position": [1e999, 0, 0] } ] }"#,
+        &[],
+        &["scene.json:1:", "out of range"],
+    );
 }
 
 #[test]
 fn negative_segment_count() {
-    expect_bad_input("negative-segments", &with_object(r#"{ "type": "SphereGeometry", "widthSegments": -4 }"#), &[], &["/objects/0/geometry/widthSegments"]);
+    expect_bad_input(
+        "negative-segments",
+        &with_object(r#"{ "type": "SphereGeometry", "widthSegments": -4 }"#),
+        &[],
+        &["/objects/0/geometry/widthSegments"],
+    );
 }
 
 #[test]
@@ -182,7 +220,12 @@ fn index_out_of_range() {
 
 #[test]
 fn empty_geometry() {
-    expect_bad_input("empty-geometry", &with_object(r#"{ "type": "BufferGeometry", "positions": [] }"#), &[], &["/objects/0/geometry"]);
+    expect_bad_input(
+        "empty-geometry",
+        &with_object(r#"{ "type": "BufferGeometry", "positions": [] }"#),
+        &[],
+        &["/objects/0/geometry"],
+    );
 }
 
 #[test]

@@ -28,7 +28,8 @@ pub enum Aov {
 }
 
 impl Aov {
-    pub const ALL: [Aov; 7] = [Aov::Ambient, Aov::Diffuse, Aov::Specular, Aov::Emissive, Aov::Normal, Aov::Depth, Aov::Washout];
+    pub const ALL: [Aov; 7] =
+        [Aov::Ambient, Aov::Diffuse, Aov::Specular, Aov::Emissive, Aov::Normal, Aov::Depth, Aov::Washout];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -125,7 +126,12 @@ impl Frame {
                         AnyChannel::new(*name, FlatSamples::F32(samples))
                     })
                     .collect::<SmallVec<_>>();
-                Layer::new(size, LayerAttributes::named(layer.name), Encoding::FAST_LOSSLESS, AnyChannels::sort(channels))
+                Layer::new(
+                    size,
+                    LayerAttributes::named(layer.name),
+                    Encoding::FAST_LOSSLESS,
+                    AnyChannels::sort(channels),
+                )
             })
             .collect();
         let image = Image::from_layers(ImageAttributes::new(IntegerBounds::from_dimensions(size)), layers);
@@ -177,7 +183,9 @@ fn atomic_write(path: &Path, write: impl FnOnce(fs::File) -> Result<(), String>)
     let result = fs::File::create(&tmp)
         .map_err(|e| e.to_string())
         .and_then(write)
-        .and_then(|_| fs::OpenOptions::new().append(true).open(&tmp).and_then(|mut f| f.flush()).map_err(|e| e.to_string()))
+        .and_then(|_| {
+            fs::OpenOptions::new().append(true).open(&tmp).and_then(|mut f| f.flush()).map_err(|e| e.to_string())
+        })
         .and_then(|_| fs::rename(&tmp, path).map_err(|e| e.to_string()));
     if let Err(message) = result {
         let _ = fs::remove_file(&tmp);

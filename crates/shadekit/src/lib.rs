@@ -8,9 +8,9 @@
 
 pub mod color;
 pub mod geometry;
-pub mod scene;
-pub mod shading;
-pub mod raster;
 pub mod image;
 pub mod io;
+pub mod raster;
 pub mod render;
+pub mod scene;
+pub mod shading;

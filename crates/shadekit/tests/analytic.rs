@@ -15,7 +15,9 @@
 use glam::{DMat4, DVec3, Vec3};
 use shadekit::geometry::SphereGeometry;
 use shadekit::render::{render, RenderOptions};
-use shadekit::scene::{look_at_matrix, Camera, Light, LightKind, LightingModel, Material, MaterialKind, Node, Projection, Scene};
+use shadekit::scene::{
+    look_at_matrix, Camera, Light, LightKind, LightingModel, Material, MaterialKind, Node, Projection, Scene,
+};
 
 const SIZE: u32 = 160;
 const EXTENT: f64 = 1.1;
@@ -34,7 +36,15 @@ fn sphere_scene(model: LightingModel) -> Scene {
     scene.model = model;
     scene.size = [SIZE, SIZE];
     scene.camera = Some(Camera {
-        projection: Projection::Orthographic { left: -EXTENT, right: EXTENT, top: EXTENT, bottom: -EXTENT, near: 0.1, far: 10.0, zoom: 1.0 },
+        projection: Projection::Orthographic {
+            left: -EXTENT,
+            right: EXTENT,
+            top: EXTENT,
+            bottom: -EXTENT,
+            near: 0.1,
+            far: 10.0,
+            zoom: 1.0,
+        },
         world: look_at_matrix(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::Y),
     });
     scene.lights.push(Light { color: Vec3::ONE, intensity: AMBIENT as f32, kind: LightKind::Ambient });
@@ -59,7 +69,9 @@ fn textbook_closed_form(n: DVec3) -> [f64; 3] {
     let nl = n.dot(l);
     let r = 2.0 * nl * n - l;
     let spec = if nl > 0.0 { r.dot(v).max(0.0).powf(SHININESS) } else { 0.0 };
-    std::array::from_fn(|c| AMBIENT * COLOR[c] + COLOR[c] * LIGHT_INTENSITY * nl.max(0.0) + SPECULAR[c] * LIGHT_INTENSITY * spec)
+    std::array::from_fn(|c| {
+        AMBIENT * COLOR[c] + COLOR[c] * LIGHT_INTENSITY * nl.max(0.0) + SPECULAR[c] * LIGHT_INTENSITY * spec
+    })
 }
 
 fn srgb_decode(c: f64) -> f64 {
@@ -149,7 +161,8 @@ fn normal_and_depth_aovs_match_the_sphere() {
     use shadekit::image::{Aov, Pixels};
     let options = RenderOptions { aovs: vec![Aov::Normal, Aov::Depth], ..Default::default() };
     let frame = render(&sphere_scene(LightingModel::Textbook), &options).unwrap();
-    let (Some(Pixels::Rgb8(normal)), Some(Pixels::Gray16(depth))) = (frame.aov(Aov::Normal), frame.aov(Aov::Depth)) else {
+    let (Some(Pixels::Rgb8(normal)), Some(Pixels::Gray16(depth))) = (frame.aov(Aov::Normal), frame.aov(Aov::Depth))
+    else {
         panic!("AOVs missing")
     };
     let pixel = 2.0 * EXTENT / SIZE as f64;

@@ -12,7 +12,12 @@ fn demo_is_byte_identical_on_one_and_many_threads() {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     for name in ["demo", "lights"] {
         let scene = load(&repo.join(format!("examples/scenes/{name}.json")), &Limits::default()).unwrap();
-        let options = |threads| RenderOptions { threads: Some(threads), aovs: Aov::ALL.to_vec(), float_layers: true, ..Default::default() };
+        let options = |threads| RenderOptions {
+            threads: Some(threads),
+            aovs: Aov::ALL.to_vec(),
+            float_layers: true,
+            ..Default::default()
+        };
         let one = render(&scene, &options(1)).unwrap();
         for threads in [2, 3, 8] {
             let many = render(&scene, &options(threads)).unwrap();
@@ -22,7 +27,11 @@ fn demo_is_byte_identical_on_one_and_many_threads() {
                 assert!(a == b, "{name}: AOV {aov} differs between 1 and {threads} threads");
             }
             for (a, b) in one.float_layers.iter().zip(&many.float_layers) {
-                assert!(a.data.iter().map(|v| v.to_bits()).eq(b.data.iter().map(|v| v.to_bits())), "{name}: float layer {} differs", a.name);
+                assert!(
+                    a.data.iter().map(|v| v.to_bits()).eq(b.data.iter().map(|v| v.to_bits())),
+                    "{name}: float layer {} differs",
+                    a.name
+                );
             }
         }
     }

@@ -17,7 +17,11 @@ fn lit_scene(side: Side, matrix: DMat4) -> Scene {
         world: look_at_matrix(DVec3::new(0.0, 0.0, 4.0), DVec3::ZERO, DVec3::Y),
     });
     // Light from the upper right, level with the centre: the front lower left faces away.
-    s.lights.push(Light { color: Vec3::ONE, intensity: 3.0, kind: LightKind::Directional { position: DVec3::new(3.0, 3.0, 0.0), target: DVec3::ZERO } });
+    s.lights.push(Light {
+        color: Vec3::ONE,
+        intensity: 3.0,
+        kind: LightKind::Directional { position: DVec3::new(3.0, 3.0, 0.0), target: DVec3::ZERO },
+    });
     let mut m = Material::new(MaterialKind::Lambert);
     m.side = side;
     s.materials.push(m);
@@ -58,7 +62,9 @@ fn double_side_from_outside_looks_like_front_side() {
 #[test]
 fn a_mirrored_object_keeps_its_outside_faces() {
     let plain = render(&lit_scene(Side::Front, DMat4::IDENTITY), &RenderOptions::default()).unwrap();
-    let mirrored = render(&lit_scene(Side::Front, DMat4::from_scale(DVec3::new(-1.0, 1.0, 1.0))), &RenderOptions::default()).unwrap();
+    let mirrored =
+        render(&lit_scene(Side::Front, DMat4::from_scale(DVec3::new(-1.0, 1.0, 1.0))), &RenderOptions::default())
+            .unwrap();
     // The mirror image of a sphere is the same sphere (up to float rounding of the vertices).
     let close = plain.color.iter().zip(&mirrored.color).filter(|(a, b)| a.abs_diff(**b) <= 2).count();
     assert!(close as f64 > 0.995 * plain.color.len() as f64, "{close} of {} channels agree", plain.color.len());
@@ -70,14 +76,27 @@ fn a_point_light_on_a_vertex_gives_non_finite_pixels_written_black_and_counted()
     s.model = LightingModel::Textbook;
     s.size = [32, 32];
     s.camera = Some(Camera {
-        projection: Projection::Orthographic { left: -1.0, right: 1.0, top: 1.0, bottom: -1.0, near: 0.1, far: 10.0, zoom: 1.0 },
+        projection: Projection::Orthographic {
+            left: -1.0,
+            right: 1.0,
+            top: 1.0,
+            bottom: -1.0,
+            near: 0.1,
+            far: 10.0,
+            zoom: 1.0,
+        },
         world: look_at_matrix(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::Y),
     });
     // The light sits exactly on vertex 0: L = 0/0 there, and Gouraud spreads it over the face.
     s.lights.push(Light {
         color: Vec3::ONE,
         intensity: 1.0,
-        kind: LightKind::Point { position: DVec3::new(-0.9, -0.9, 0.0), distance: 0.0, decay: 2.0, attenuation: [1.0, 0.0, 0.0] },
+        kind: LightKind::Point {
+            position: DVec3::new(-0.9, -0.9, 0.0),
+            distance: 0.0,
+            decay: 2.0,
+            attenuation: [1.0, 0.0, 0.0],
+        },
     });
     let mut m = Material::new(MaterialKind::Lambert);
     m.shading = Shading::Gouraud;

@@ -16,18 +16,14 @@ use std::collections::BTreeMap;
 
 use serde_json::Value;
 use shadekit::geometry::{
-    BoxGeometry, CylinderGeometry, IcosahedronGeometry, Mesh, PlaneGeometry, SphereGeometry,
-    TorusKnotGeometry,
+    BoxGeometry, CylinderGeometry, IcosahedronGeometry, Mesh, PlaneGeometry, SphereGeometry, TorusKnotGeometry,
 };
 
 /// Largest accepted distance, in f32 ulps, between a value and three.js's.
 const MAX_ULPS: u32 = 0;
 
 fn fixture() -> Value {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/fixtures/geometry/threejs_r187.json"
-    );
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/geometry/threejs_r187.json");
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
     serde_json::from_str(&text).expect("fixture is JSON")
 }
@@ -37,23 +33,17 @@ struct Params<'a>(&'a Value);
 
 impl Params<'_> {
     fn f64(&self, name: &str) -> f64 {
-        let hex = self.0["paramBits"][name]
-            .as_str()
-            .unwrap_or_else(|| panic!("no bits for {name}"));
+        let hex = self.0["paramBits"][name].as_str().unwrap_or_else(|| panic!("no bits for {name}"));
         f64::from_bits(u64::from_str_radix(hex, 16).expect("hex bits"))
     }
 
     fn u32(&self, name: &str) -> u32 {
-        let n = self.0["params"][name]
-            .as_u64()
-            .unwrap_or_else(|| panic!("{name} is not a count"));
+        let n = self.0["params"][name].as_u64().unwrap_or_else(|| panic!("{name} is not a count"));
         u32::try_from(n).expect("count fits u32")
     }
 
     fn bool(&self, name: &str) -> bool {
-        self.0["params"][name]
-            .as_bool()
-            .unwrap_or_else(|| panic!("{name} is not a bool"))
+        self.0["params"][name].as_bool().unwrap_or_else(|| panic!("{name} is not a bool"))
     }
 }
 
@@ -117,10 +107,7 @@ fn build(case: &Value) -> (Mesh, (u64, u64)) {
             (g.build(), g.counts())
         }
         "IcosahedronGeometry" => {
-            let g = IcosahedronGeometry {
-                radius: p.f64("radius"),
-                detail: p.u32("detail"),
-            };
+            let g = IcosahedronGeometry { radius: p.f64("radius"), detail: p.u32("detail") };
             (g.build(), g.counts())
         }
         other => panic!("unknown geometry type {other}"),
@@ -128,22 +115,14 @@ fn build(case: &Value) -> (Mesh, (u64, u64)) {
 }
 
 fn u32s(v: &Value) -> Vec<u32> {
-    v.as_array()
-        .expect("array")
-        .iter()
-        .map(|x| x.as_u64().expect("u32") as u32)
-        .collect()
+    v.as_array().expect("array").iter().map(|x| x.as_u64().expect("u32") as u32).collect()
 }
 
 /// Distance in ulps between two f32 bit patterns (0 for two NaNs; `u32::MAX` for one NaN).
 fn ulps(a: u32, b: u32) -> u32 {
     let (fa, fb) = (f32::from_bits(a), f32::from_bits(b));
     if fa.is_nan() || fb.is_nan() {
-        return if fa.is_nan() && fb.is_nan() {
-            0
-        } else {
-            u32::MAX
-        };
+        return if fa.is_nan() && fb.is_nan() { 0 } else { u32::MAX };
     }
     // Map the bits onto a line where adjacent floats are adjacent integers (−0 and +0 apart by 1,
     // so a sign-of-zero difference counts as 1 ulp).
@@ -159,18 +138,9 @@ fn ulps(a: u32, b: u32) -> u32 {
 
 /// Compares one attribute; returns a description of each value off by more than `MAX_ULPS`,
 /// and records every non-zero distance in `histogram`.
-fn compare(
-    name: &str,
-    ours: &[f32],
-    theirs: &[u32],
-    histogram: &mut BTreeMap<u32, usize>,
-) -> Vec<String> {
+fn compare(name: &str, ours: &[f32], theirs: &[u32], histogram: &mut BTreeMap<u32, usize>) -> Vec<String> {
     if ours.len() != theirs.len() {
-        return vec![format!(
-            "{name}: {} values, three.js has {}",
-            ours.len(),
-            theirs.len()
-        )];
+        return vec![format!("{name}: {} values, three.js has {}", ours.len(), theirs.len())];
     }
     let mut bad = Vec::new();
     for (k, (&a, &b)) in ours.iter().zip(theirs).enumerate() {
@@ -205,33 +175,11 @@ fn generators_match_threejs_r187() {
         let mut bad = Vec::new();
 
         let positions: Vec<f32> = mesh.positions.iter().flat_map(|p| p.to_array()).collect();
-        let normals: Vec<f32> = mesh
-            .normals
-            .as_ref()
-            .expect("normals")
-            .iter()
-            .flat_map(|p| p.to_array())
-            .collect();
-        let uvs: Vec<f32> = mesh
-            .uvs
-            .as_ref()
-            .expect("uvs")
-            .iter()
-            .flat_map(|p| p.to_array())
-            .collect();
+        let normals: Vec<f32> = mesh.normals.as_ref().expect("normals").iter().flat_map(|p| p.to_array()).collect();
+        let uvs: Vec<f32> = mesh.uvs.as_ref().expect("uvs").iter().flat_map(|p| p.to_array()).collect();
         values += positions.len() + normals.len() + uvs.len();
-        bad.extend(compare(
-            "position",
-            &positions,
-            &u32s(&case["position"]),
-            &mut histogram,
-        ));
-        bad.extend(compare(
-            "normal",
-            &normals,
-            &u32s(&case["normal"]),
-            &mut histogram,
-        ));
+        bad.extend(compare("position", &positions, &u32s(&case["position"]), &mut histogram));
+        bad.extend(compare("normal", &normals, &u32s(&case["normal"]), &mut histogram));
         bad.extend(compare("uv", &uvs, &u32s(&case["uv"]), &mut histogram));
 
         let index = u32s(&case["index"]);
@@ -243,11 +191,7 @@ fn generators_match_threejs_r187() {
                 index.len()
             ));
         }
-        let groups: Vec<[u32; 3]> = mesh
-            .groups
-            .iter()
-            .map(|g| [g.start, g.count, g.material_index])
-            .collect();
+        let groups: Vec<[u32; 3]> = mesh.groups.iter().map(|g| [g.start, g.count, g.material_index]).collect();
         let their_groups: Vec<[u32; 3]> = case["groups"]
             .as_array()
             .expect("groups")
@@ -268,10 +212,7 @@ fn generators_match_threejs_r187() {
             failures.push(format!("{what}:\n  {}", bad.join("\n  ")));
         }
     }
-    eprintln!(
-        "compared {values} values in {} cases; ulp distances > 0: {histogram:?}",
-        cases.len()
-    );
+    eprintln!("compared {values} values in {} cases; ulp distances > 0: {histogram:?}", cases.len());
     assert!(
         failures.is_empty(),
         "{} of {} cases differ from three.js:\n{}",

@@ -32,7 +32,8 @@ fn check_scene(name: &str) {
         frame.write_png(&golden).unwrap();
         return;
     }
-    let (w, h, expected) = read_png_rgb8(&golden).unwrap_or_else(|e| panic!("{e} (run with SHADEKIT_BLESS=1 to create it)"));
+    let (w, h, expected) =
+        read_png_rgb8(&golden).unwrap_or_else(|e| panic!("{e} (run with SHADEKIT_BLESS=1 to create it)"));
     assert_eq!((w, h), (frame.width, frame.height), "{name}: size");
     let mut differing = 0usize;
     let mut worst = 0u8;
@@ -88,7 +89,10 @@ fn every_example_scene_has_a_golden_test() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "json") {
             let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
-            assert!(source.contains(&format!("check_scene(\"{stem}\")")), "examples/scenes/{stem}.json has no golden test");
+            assert!(
+                source.contains(&format!("check_scene(\"{stem}\")")),
+                "examples/scenes/{stem}.json has no golden test"
+            );
         }
     }
 }

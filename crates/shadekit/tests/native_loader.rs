@@ -5,8 +5,7 @@
 use glam::{DMat4, DVec3, Vec3};
 use shadekit::io::{load, parse_native, Limits, LoadError};
 use shadekit::scene::{
-    look_at_matrix, LightKind, LightingModel, MaterialKind, Projection, Scene, Shading, Side,
-    ToneMapping,
+    look_at_matrix, LightKind, LightingModel, MaterialKind, Projection, Scene, Shading, Side, ToneMapping,
 };
 use std::path::{Path, PathBuf};
 
@@ -73,20 +72,13 @@ fn assert_invalid(text: &str, pointer: &str, needle: &str) -> LoadError {
 fn check_invalid(e: &LoadError, pointer: &str, needle: &str) {
     let shown = e.to_string();
     assert_eq!(e.pointer(), Some(pointer), "pointer of: {shown}");
-    assert!(
-        shown.starts_with(&format!("scenes/test.json: at {pointer}: ")),
-        "format of: {shown}"
-    );
+    assert!(shown.starts_with(&format!("scenes/test.json: at {pointer}: ")), "format of: {shown}");
     assert!(shown.contains(needle), "expected {needle:?} in: {shown}");
     assert!(!shown.contains('\n'), "one line: {shown}");
 }
 
 fn hex(v: u32) -> Vec3 {
-    Vec3::new(
-        ((v >> 16) & 0xff) as f32 / 255.0,
-        ((v >> 8) & 0xff) as f32 / 255.0,
-        (v & 0xff) as f32 / 255.0,
-    )
+    Vec3::new(((v >> 16) & 0xff) as f32 / 255.0, ((v >> 8) & 0xff) as f32 / 255.0, (v & 0xff) as f32 / 255.0)
 }
 
 fn close(a: DMat4, b: DMat4) -> bool {
@@ -100,9 +92,7 @@ fn with_geometry(geometry: &str) -> String {
 
 /// A scene with one sphere using the inline material `material`.
 fn with_material(material: &str) -> String {
-    format!(
-        r#"{{ "objects": [ {{ "geometry": {{ "type": "IcosahedronGeometry" }}, "material": {material} }} ] }}"#
-    )
+    format!(r#"{{ "objects": [ {{ "geometry": {{ "type": "IcosahedronGeometry" }}, "material": {material} }} ] }}"#)
 }
 
 // ---------------------------------------------------------------- the example and the defaults
@@ -117,16 +107,7 @@ fn design_example_scene_parses_with_its_values() {
     assert_eq!(s.tone_mapping_exposure, 1.0);
 
     let cam = s.camera.expect("camera");
-    assert_eq!(
-        cam.projection,
-        Projection::Perspective {
-            fov: 50.0,
-            near: 0.1,
-            far: 100.0,
-            aspect: None,
-            zoom: 1.0
-        }
-    );
+    assert_eq!(cam.projection, Projection::Perspective { fov: 50.0, near: 0.1, far: 100.0, aspect: None, zoom: 1.0 });
     let expected = look_at_matrix(DVec3::new(0.0, 1.0, 5.0), DVec3::ZERO, DVec3::Y);
     assert!(close(cam.world, expected));
 
@@ -134,13 +115,7 @@ fn design_example_scene_parses_with_its_values() {
     assert_eq!(s.lights[0].kind, LightKind::Ambient);
     assert_eq!(s.lights[0].intensity, 0.3);
     assert_eq!(s.lights[1].intensity, 2.0);
-    assert_eq!(
-        s.lights[1].kind,
-        LightKind::Directional {
-            position: DVec3::new(3.0, 4.0, 5.0),
-            target: DVec3::ZERO
-        }
-    );
+    assert_eq!(s.lights[1].kind, LightKind::Directional { position: DVec3::new(3.0, 4.0, 5.0), target: DVec3::ZERO });
     assert_eq!(s.lights[2].color, hex(0xffcc88));
     assert_eq!(
         s.lights[2].kind,
@@ -166,13 +141,7 @@ fn design_example_scene_parses_with_its_values() {
         }
     );
     assert_eq!(s.lights[4].color, hex(0x87ceeb));
-    assert_eq!(
-        s.lights[4].kind,
-        LightKind::Hemisphere {
-            ground: hex(0x553311),
-            position: DVec3::Y
-        }
-    );
+    assert_eq!(s.lights[4].kind, LightKind::Hemisphere { ground: hex(0x553311), position: DVec3::Y });
 
     // Named materials in file order; no default material needed (every object names one).
     assert_eq!(s.materials.len(), 3);
@@ -184,43 +153,25 @@ fn design_example_scene_parses_with_its_values() {
     assert_eq!(red.shininess, 60.0);
     assert_eq!(red.shading, Shading::Phong);
     let matte = &s.materials[1];
-    assert_eq!(
-        (matte.kind, matte.shading, matte.color),
-        (MaterialKind::Lambert, Shading::Gouraud, hex(0x808080))
-    );
+    assert_eq!((matte.kind, matte.shading, matte.color), (MaterialKind::Lambert, Shading::Gouraud, hex(0x808080)));
     let glow = &s.materials[2];
-    assert_eq!(
-        (glow.kind, glow.color),
-        (MaterialKind::Basic, hex(0x00ff88))
-    );
+    assert_eq!((glow.kind, glow.color), (MaterialKind::Basic, hex(0x00ff88)));
 
     assert_eq!(s.objects.len(), 2);
     assert_eq!(s.geometries.len(), 2);
     let ball = &s.objects[0];
     assert_eq!(ball.name.as_deref(), Some("ball"));
     assert_eq!((ball.geometry, ball.material), (Some(0), 0));
-    assert!(close(
-        ball.matrix,
-        DMat4::from_translation(DVec3::new(-1.2, 0.0, 0.0))
-    ));
+    assert!(close(ball.matrix, DMat4::from_translation(DVec3::new(-1.2, 0.0, 0.0))));
     assert_eq!(s.geometries[0].vertex_count(), 65 * 33);
     assert_eq!(s.geometries[0].triangle_count(), 2 * 64 * 32 - 2 * 64);
     let knot = &s.objects[1];
-    assert_eq!(
-        (knot.geometry, knot.material, knot.name.as_deref()),
-        (Some(1), 1, None)
-    );
+    assert_eq!((knot.geometry, knot.material, knot.name.as_deref()), (Some(1), 1, None));
     let expected = DMat4::from_translation(DVec3::new(1.2, 0.0, 0.0))
         * DMat4::from_rotation_y(45f64.to_radians())
         * DMat4::from_scale(DVec3::splat(0.6));
     assert!(close(knot.matrix, expected));
-    assert_eq!(
-        (
-            s.geometries[1].vertex_count(),
-            s.geometries[1].triangle_count()
-        ),
-        (585, 1024)
-    );
+    assert_eq!((s.geometries[1].vertex_count(), s.geometries[1].triangle_count()), (585, 1024));
     assert!(s.geometries.iter().all(|m| m.validate().is_ok()));
 }
 
@@ -233,19 +184,12 @@ fn top_level_defaults() {
     assert_eq!(s.tone_mapping, ToneMapping::None);
     assert_eq!(s.tone_mapping_exposure, 1.0);
     assert!(s.camera.is_none());
-    assert!(
-        s.lights.is_empty()
-            && s.materials.is_empty()
-            && s.geometries.is_empty()
-            && s.objects.is_empty()
-    );
+    assert!(s.lights.is_empty() && s.materials.is_empty() && s.geometries.is_empty() && s.objects.is_empty());
 }
 
 #[test]
 fn top_level_values() {
-    let s = ok(
-        r#"{ "model": "textbook", "background": [0.5, 1.5, 0], "size": [320, 200], "toneMappingExposure": 2 }"#,
-    );
+    let s = ok(r#"{ "model": "textbook", "background": [0.5, 1.5, 0], "size": [320, 200], "toneMappingExposure": 2 }"#);
     assert_eq!(s.model, LightingModel::Textbook);
     assert_eq!(s.background, Vec3::new(0.5, 1.5, 0.0));
     assert_eq!(s.size, [320, 200]);
@@ -260,29 +204,15 @@ fn top_level_values() {
 fn perspective_camera_defaults() {
     let s = ok(r#"{ "camera": { "type": "PerspectiveCamera" } }"#);
     let cam = s.camera.unwrap();
-    assert_eq!(
-        cam.projection,
-        Projection::Perspective {
-            fov: 50.0,
-            near: 0.1,
-            far: 2000.0,
-            aspect: None,
-            zoom: 1.0
-        }
-    );
+    assert_eq!(cam.projection, Projection::Perspective { fov: 50.0, near: 0.1, far: 2000.0, aspect: None, zoom: 1.0 });
     assert_eq!(cam.world, DMat4::IDENTITY);
     // Without lookAt: identity rotation at the position; `up` alone changes nothing.
     let s = ok(
         r#"{ "camera": { "type": "PerspectiveCamera", "position": [1, 2, 3], "up": [1, 0, 0], "aspect": 2, "zoom": 3 } }"#,
     );
     let cam = s.camera.unwrap();
-    assert_eq!(
-        cam.world,
-        DMat4::from_translation(DVec3::new(1.0, 2.0, 3.0))
-    );
-    assert!(
-        matches!(cam.projection, Projection::Perspective { aspect: Some(a), zoom: z, .. } if a == 2.0 && z == 3.0)
-    );
+    assert_eq!(cam.world, DMat4::from_translation(DVec3::new(1.0, 2.0, 3.0)));
+    assert!(matches!(cam.projection, Projection::Perspective { aspect: Some(a), zoom: z, .. } if a == 2.0 && z == 3.0));
     // `up` is used by lookAt.
     let s = ok(
         r#"{ "camera": { "type": "PerspectiveCamera", "position": [0, 0, 5], "up": [1, 0, 0], "lookAt": [0, 0, 0] } }"#,
@@ -297,15 +227,7 @@ fn orthographic_camera_defaults() {
     let cam = s.camera.unwrap();
     assert_eq!(
         cam.projection,
-        Projection::Orthographic {
-            left: -1.0,
-            right: 1.0,
-            top: 1.0,
-            bottom: -1.0,
-            near: 0.1,
-            far: 2000.0,
-            zoom: 1.0
-        }
+        Projection::Orthographic { left: -1.0, right: 1.0, top: 1.0, bottom: -1.0, near: 0.1, far: 2000.0, zoom: 1.0 }
     );
     assert_eq!(cam.world, DMat4::IDENTITY);
     // fov is a perspective field.
@@ -325,28 +247,11 @@ fn light_defaults() {
         assert_eq!((light.color, light.intensity), (Vec3::ONE, 1.0));
     }
     assert_eq!(s.lights[0].kind, LightKind::Ambient);
-    assert_eq!(
-        s.lights[1].kind,
-        LightKind::Hemisphere {
-            ground: Vec3::ONE,
-            position: DVec3::Y
-        }
-    );
-    assert_eq!(
-        s.lights[2].kind,
-        LightKind::Directional {
-            position: DVec3::Y,
-            target: DVec3::ZERO
-        }
-    );
+    assert_eq!(s.lights[1].kind, LightKind::Hemisphere { ground: Vec3::ONE, position: DVec3::Y });
+    assert_eq!(s.lights[2].kind, LightKind::Directional { position: DVec3::Y, target: DVec3::ZERO });
     assert_eq!(
         s.lights[3].kind,
-        LightKind::Point {
-            position: DVec3::ZERO,
-            distance: 0.0,
-            decay: 2.0,
-            attenuation: [1.0, 0.0, 0.0]
-        }
+        LightKind::Point { position: DVec3::ZERO, distance: 0.0, decay: 2.0, attenuation: [1.0, 0.0, 0.0] }
     );
     assert_eq!(
         s.lights[4].kind,
@@ -360,17 +265,11 @@ fn light_defaults() {
             attenuation: [1.0, 0.0, 0.0],
         }
     );
-    let s = ok(
-        r#"{ "lights": [ { "type": "PointLight", "attenuation": [1, 0.5, 0.25], "distance": 10, "decay": 1 } ] }"#,
-    );
+    let s =
+        ok(r#"{ "lights": [ { "type": "PointLight", "attenuation": [1, 0.5, 0.25], "distance": 10, "decay": 1 } ] }"#);
     assert_eq!(
         s.lights[0].kind,
-        LightKind::Point {
-            position: DVec3::ZERO,
-            distance: 10.0,
-            decay: 1.0,
-            attenuation: [1.0, 0.5, 0.25]
-        }
+        LightKind::Point { position: DVec3::ZERO, distance: 10.0, decay: 1.0, attenuation: [1.0, 0.5, 0.25] }
     );
 }
 
@@ -380,77 +279,49 @@ fn material_defaults() {
         "b": { "type": "MeshBasicMaterial" }, "l": { "type": "MeshLambertMaterial" }, "p": { "type": "MeshPhongMaterial" } } }"#);
     for m in &s.materials {
         assert_eq!(m.color, Vec3::ONE);
-        assert_eq!(
-            (m.opacity, m.transparent, m.side, m.vertex_colors),
-            (1.0, false, Side::Front, false)
-        );
-        assert_eq!(
-            (m.emissive, m.emissive_intensity, m.shading),
-            (Vec3::ZERO, 1.0, Shading::Phong)
-        );
+        assert_eq!((m.opacity, m.transparent, m.side, m.vertex_colors), (1.0, false, Side::Front, false));
+        assert_eq!((m.emissive, m.emissive_intensity, m.shading), (Vec3::ZERO, 1.0, Shading::Phong));
         assert_eq!((m.ka, m.kd, m.ks), (1.0, 1.0, 1.0));
     }
     let p = &s.materials[2];
     assert_eq!(p.specular, hex(0x111111));
     assert_eq!(p.shininess, 30.0);
-    let s = ok(
-        r#"{ "materials": { "x": { "type": "MeshPhongMaterial", "opacity": 0.5, "transparent": true,
+    let s = ok(r#"{ "materials": { "x": { "type": "MeshPhongMaterial", "opacity": 0.5, "transparent": true,
         "side": "double", "vertexColors": true, "emissive": [2, 0, 0], "emissiveIntensity": 3,
-        "flatShading": true, "ka": 0.1, "kd": 0.7, "ks": 0.2 } } }"#,
-    );
+        "flatShading": true, "ka": 0.1, "kd": 0.7, "ks": 0.2 } } }"#);
     let m = &s.materials[0];
-    assert_eq!(
-        (m.opacity, m.transparent, m.side, m.vertex_colors),
-        (0.5, true, Side::Double, true)
-    );
-    assert_eq!(
-        (m.emissive, m.emissive_intensity, m.shading),
-        (Vec3::new(2.0, 0.0, 0.0), 3.0, Shading::Flat)
-    );
+    assert_eq!((m.opacity, m.transparent, m.side, m.vertex_colors), (0.5, true, Side::Double, true));
+    assert_eq!((m.emissive, m.emissive_intensity, m.shading), (Vec3::new(2.0, 0.0, 0.0), 3.0, Shading::Flat));
     assert_eq!((m.ka, m.kd, m.ks), (0.1, 0.7, 0.2));
     // flatShading with an agreeing shading is fine.
-    let s = ok(
-        r#"{ "materials": { "x": { "type": "MeshLambertMaterial", "shading": "flat", "flatShading": true } } }"#,
-    );
+    let s =
+        ok(r#"{ "materials": { "x": { "type": "MeshLambertMaterial", "shading": "flat", "flatShading": true } } }"#);
     assert_eq!(s.materials[0].shading, Shading::Flat);
 }
 
 #[test]
 fn object_defaults_and_default_material() {
-    let s = ok(
-        r#"{ "objects": [ { "geometry": { "type": "SphereGeometry" } }, { "children": [ {} ] } ] }"#,
-    );
+    let s = ok(r#"{ "objects": [ { "geometry": { "type": "SphereGeometry" } }, { "children": [ {} ] } ] }"#);
     assert_eq!(s.objects.len(), 2);
     let ball = &s.objects[0];
     assert_eq!(ball.matrix, DMat4::IDENTITY);
     assert_eq!(ball.name, None);
     assert!(ball.children.is_empty());
     let m = &s.materials[ball.material];
-    assert_eq!(
-        (m.kind, m.color, m.name.as_deref()),
-        (MaterialKind::Basic, Vec3::ONE, None)
-    );
+    assert_eq!((m.kind, m.color, m.name.as_deref()), (MaterialKind::Basic, Vec3::ONE, None));
     assert_eq!(s.materials.len(), 1, "one default material, shared");
     let group = &s.objects[1];
     assert_eq!(group.geometry, None);
     assert_eq!(group.children.len(), 1);
     assert_eq!(group.children[0].geometry, None);
     // three.js sphere defaults: 32 × 16 segments.
-    assert_eq!(
-        (
-            s.geometries[0].vertex_count(),
-            s.geometries[0].triangle_count()
-        ),
-        (561, 960)
-    );
+    assert_eq!((s.geometries[0].vertex_count(), s.geometries[0].triangle_count()), (561, 960));
 }
 
 #[test]
 fn transforms_compose_parent_and_child() {
-    let s = ok(
-        r#"{ "objects": [ { "position": [1, 0, 0], "rotation": [90, 0, 0], "scale": 2,
-        "children": [ { "geometry": { "type": "BoxGeometry" }, "rotation": [10, 20, 30], "scale": [1, 2, 3] } ] } ] }"#,
-    );
+    let s = ok(r#"{ "objects": [ { "position": [1, 0, 0], "rotation": [90, 0, 0], "scale": 2,
+        "children": [ { "geometry": { "type": "BoxGeometry" }, "rotation": [10, 20, 30], "scale": [1, 2, 3] } ] } ] }"#);
     let parent = &s.objects[0];
     let expected = DMat4::from_translation(DVec3::X)
         * DMat4::from_rotation_x(90f64.to_radians())
@@ -460,10 +331,7 @@ fn transforms_compose_parent_and_child() {
     let r = DMat4::from_rotation_x(10f64.to_radians())
         * DMat4::from_rotation_y(20f64.to_radians())
         * DMat4::from_rotation_z(30f64.to_radians());
-    assert!(close(
-        child.matrix,
-        r * DMat4::from_scale(DVec3::new(1.0, 2.0, 3.0))
-    ));
+    assert!(close(child.matrix, r * DMat4::from_scale(DVec3::new(1.0, 2.0, 3.0))));
     let mut worlds = Vec::new();
     s.visit(|_, w| worlds.push(*w));
     assert!(close(worlds[1], parent.matrix * child.matrix));
@@ -491,11 +359,7 @@ fn primitive_parameters_floor_and_convert_degrees() {
         assert!(s.geometries[0].validate().is_ok(), "{g}");
     }
     assert_eq!(
-        ok(&with_geometry(
-            r#"{ "type": "IcosahedronGeometry", "detail": 1.7 }"#
-        ))
-        .geometries[0]
-            .vertex_count(),
+        ok(&with_geometry(r#"{ "type": "IcosahedronGeometry", "detail": 1.7 }"#)).geometries[0].vertex_count(),
         240
     );
 }
@@ -510,18 +374,12 @@ fn buffer_geometry_reads_flat_arrays() {
     let m = &s.geometries[0];
     assert_eq!(m.vertex_count(), 4);
     assert_eq!(m.indices, vec![0, 1, 2, 2, 1, 3]);
-    assert_eq!(
-        m.normals.as_ref().unwrap()[0],
-        Vec3::Z,
-        "given normals are normalised"
-    );
+    assert_eq!(m.normals.as_ref().unwrap()[0], Vec3::Z, "given normals are normalised");
     assert_eq!(m.uvs.as_ref().unwrap()[3], glam::Vec2::ONE);
     assert_eq!(m.colors.as_ref().unwrap()[1], Vec3::Y);
 
     // No indices: consecutive triples. No normals: None (shaded flat).
-    let s = ok(&with_geometry(
-        r#"{ "type": "BufferGeometry", "positions": [0,0,0, 1,0,0, 0,1,0] }"#,
-    ));
+    let s = ok(&with_geometry(r#"{ "type": "BufferGeometry", "positions": [0,0,0, 1,0,0, 0,1,0] }"#));
     let m = &s.geometries[0];
     assert_eq!(m.indices, vec![0, 1, 2]);
     assert!(m.normals.is_none() && m.uvs.is_none() && m.colors.is_none());
@@ -536,24 +394,17 @@ fn buffer_geometry_reads_flat_arrays() {
 
 #[test]
 fn each_geometry_object_is_its_own_mesh() {
-    let s = ok(
-        r#"{ "materials": { "m": { "type": "MeshBasicMaterial" } }, "objects": [
+    let s = ok(r#"{ "materials": { "m": { "type": "MeshBasicMaterial" } }, "objects": [
         { "geometry": { "type": "BoxGeometry" }, "material": "m" },
-        { "geometry": { "type": "BoxGeometry" }, "material": "m" } ] }"#,
-    );
+        { "geometry": { "type": "BoxGeometry" }, "material": "m" } ] }"#);
     assert_eq!(s.geometries.len(), 2);
-    assert_eq!(
-        (s.objects[0].geometry, s.objects[1].geometry),
-        (Some(0), Some(1))
-    );
+    assert_eq!((s.objects[0].geometry, s.objects[1].geometry), (Some(0), Some(1)));
     assert_eq!((s.objects[0].material, s.objects[1].material), (0, 0));
 }
 
 #[test]
 fn inline_materials_are_added_in_use_order() {
-    let s = ok(&with_material(
-        r#"{ "type": "MeshLambertMaterial", "color": [0.25, 0.5, 1] }"#,
-    ));
+    let s = ok(&with_material(r#"{ "type": "MeshLambertMaterial", "color": [0.25, 0.5, 1] }"#));
     assert_eq!(s.materials.len(), 1);
     assert_eq!(s.materials[0].kind, MaterialKind::Lambert);
     assert_eq!(s.materials[0].color, Vec3::new(0.25, 0.5, 1.0));
@@ -568,10 +419,7 @@ fn invalid_json_reports_line_and_column() {
     let shown = e.to_string();
     assert_eq!(e.line_column(), Some((3, 17)), "{shown}");
     assert!(shown.starts_with("scenes/test.json:3:17: "), "{shown}");
-    assert!(
-        !shown.contains(" at line "),
-        "no duplicate position: {shown}"
-    );
+    assert!(!shown.contains(" at line "), "no duplicate position: {shown}");
     assert_eq!(e.pointer(), None);
     let e = err("");
     assert!(e.to_string().starts_with("scenes/test.json:"), "{e}");
@@ -583,37 +431,22 @@ fn non_finite_numbers_are_clean_syntax_errors() {
     let e = err(r#"{ "toneMappingExposure": 1e999 }"#);
     let shown = e.to_string();
     assert!(shown.starts_with("scenes/test.json:1:"), "{shown}");
-    assert!(
-        shown.contains("number out of range") && shown.contains("finite"),
-        "{shown}"
-    );
+    assert!(shown.contains("number out of range") && shown.contains("finite"), "{shown}");
     assert!(!shown.contains(" at line "), "{shown}");
-    for bad in [
-        r#"{ "toneMappingExposure": NaN }"#,
-        r#"{ "background": [Infinity, 0, 0] }"#,
-        r#"{ "size": [-Infinity, 1] }"#,
-    ] {
+    for bad in
+        [r#"{ "toneMappingExposure": NaN }"#, r#"{ "background": [Infinity, 0, 0] }"#, r#"{ "size": [-Infinity, 1] }"#]
+    {
         let e = err(bad);
         let shown = e.to_string();
         assert!(e.line_column().is_some(), "{shown}");
-        assert!(
-            shown.contains("NaN and Infinity are not JSON numbers"),
-            "{shown}"
-        );
+        assert!(shown.contains("NaN and Infinity are not JSON numbers"), "{shown}");
     }
 }
 
 #[test]
 fn unknown_keys_are_named() {
-    let e = assert_invalid(
-        r#"{ "modle": "threejs" }"#,
-        "/modle",
-        "unknown key \"modle\"",
-    );
-    assert!(
-        e.to_string().contains("\"model\""),
-        "lists what is allowed: {e}"
-    );
+    let e = assert_invalid(r#"{ "modle": "threejs" }"#, "/modle", "unknown key \"modle\"");
+    assert!(e.to_string().contains("\"model\""), "lists what is allowed: {e}");
     assert_invalid(
         r#"{ "objects": [ {}, {}, { "geometry": { "type": "SphereGeometry", "widthSegmnts": 3 } } ] }"#,
         "/objects/2/geometry/widthSegmnts",
@@ -624,32 +457,20 @@ fn unknown_keys_are_named() {
         "/lights/0/position",
         "unknown key",
     );
-    assert_invalid(
-        r#"{ "objects": [ { "chidren": [] } ] }"#,
-        "/objects/0/chidren",
-        "unknown key",
-    );
+    assert_invalid(r#"{ "objects": [ { "chidren": [] } ] }"#, "/objects/0/chidren", "unknown key");
     // Pointer tokens are escaped (RFC 6901).
     assert_invalid(r#"{ "a/b~c": 1 }"#, "/a~1b~0c", "unknown key \"a/b~c\"");
 }
 
 #[test]
 fn wrong_types_are_named() {
-    assert_invalid(
-        r#"{ "size": "800x600" }"#,
-        "/size",
-        "expected an array, found a string",
-    );
+    assert_invalid(r#"{ "size": "800x600" }"#, "/size", "expected an array, found a string");
     assert_invalid(
         r#"{ "camera": { "type": "PerspectiveCamera", "fov": "50" } }"#,
         "/camera/fov",
         "expected a number, found a string",
     );
-    assert_invalid(
-        r#"{ "objects": {} }"#,
-        "/objects",
-        "expected an array, found an object",
-    );
+    assert_invalid(r#"{ "objects": {} }"#, "/objects", "expected an array, found an object");
     assert_invalid(r#"{ "background": 0 }"#, "/background", "found a number");
     assert_invalid(
         r#"{ "lights": [ { "type": "PointLight", "position": [1, 2] } ] }"#,
@@ -668,34 +489,19 @@ fn wrong_types_are_named() {
     );
     let e = err("[]");
     assert_eq!(e.pointer(), Some(""));
-    assert_eq!(
-        e.to_string(),
-        "scenes/test.json: at the top level: expected an object, found an array"
-    );
+    assert_eq!(e.to_string(), "scenes/test.json: at the top level: expected an object, found an array");
 }
 
 #[test]
 fn unknown_enum_values_list_the_choices() {
-    assert_invalid(
-        r#"{ "model": "phong" }"#,
-        "/model",
-        "expected one of \"threejs\", \"textbook\", found \"phong\"",
-    );
+    assert_invalid(r#"{ "model": "phong" }"#, "/model", "expected one of \"threejs\", \"textbook\", found \"phong\"");
     assert_invalid(
         &with_material(r#"{ "type": "MeshLambertMaterial", "side": "both" }"#),
         "/objects/0/material/side",
         "\"double\"",
     );
-    assert_invalid(
-        r#"{ "lights": [ { "type": "AreaLight" } ] }"#,
-        "/lights/0/type",
-        "\"SpotLight\"",
-    );
-    assert_invalid(
-        r##"{ "lights": [ { "color": "#ffffff" } ] }"##,
-        "/lights/0",
-        "missing required field \"type\"",
-    );
+    assert_invalid(r#"{ "lights": [ { "type": "AreaLight" } ] }"#, "/lights/0/type", "\"SpotLight\"");
+    assert_invalid(r##"{ "lights": [ { "color": "#ffffff" } ] }"##, "/lights/0", "missing required field \"type\"");
 }
 
 #[test]
@@ -741,16 +547,8 @@ fn negative_segment_count() {
 
 #[test]
 fn image_size_checks() {
-    assert_invalid(
-        r#"{ "size": [0, 600] }"#,
-        "/size/0",
-        "positive whole number",
-    );
-    assert_invalid(
-        r#"{ "size": [800, 0.5] }"#,
-        "/size/1",
-        "positive whole number",
-    );
+    assert_invalid(r#"{ "size": [0, 600] }"#, "/size/0", "positive whole number");
+    assert_invalid(r#"{ "size": [800, 0.5] }"#, "/size/1", "positive whole number");
     assert_invalid(r#"{ "size": [800] }"#, "/size", "[width, height]");
     assert_invalid(r#"{ "size": [16385, 10] }"#, "/size", "16384 pixels a side");
     assert_invalid(r#"{ "size": [16384, 16384] }"#, "/size", "over the limit");
@@ -771,16 +569,12 @@ fn buffer_geometry_index_out_of_range() {
         "index 3 is out of range",
     );
     assert_invalid(
-        &with_geometry(
-            r#"{ "type": "BufferGeometry", "positions": [0,0,0, 1,0,0, 0,1,0], "indices": [0, 1, -2] }"#,
-        ),
+        &with_geometry(r#"{ "type": "BufferGeometry", "positions": [0,0,0, 1,0,0, 0,1,0], "indices": [0, 1, -2] }"#),
         "/objects/0/geometry/indices/2",
         "non-negative whole number",
     );
     assert_invalid(
-        &with_geometry(
-            r#"{ "type": "BufferGeometry", "positions": [0,0,0, 1,0,0, 0,1,0], "indices": [0, 1.5, 2] }"#,
-        ),
+        &with_geometry(r#"{ "type": "BufferGeometry", "positions": [0,0,0, 1,0,0, 0,1,0], "indices": [0, 1.5, 2] }"#),
         "/objects/0/geometry/indices/1",
         "whole number",
     );
@@ -794,9 +588,7 @@ fn buffer_geometry_shape_errors() {
         "empty geometry",
     );
     assert_invalid(
-        &with_geometry(
-            r#"{ "type": "BufferGeometry", "positions": [0,0,0, 1,0,0, 0,1,0], "indices": [] }"#,
-        ),
+        &with_geometry(r#"{ "type": "BufferGeometry", "positions": [0,0,0, 1,0,0, 0,1,0], "indices": [] }"#),
         "/objects/0/geometry/indices",
         "empty geometry",
     );
@@ -816,9 +608,7 @@ fn buffer_geometry_shape_errors() {
         "consecutive triangles",
     );
     assert_invalid(
-        &with_geometry(
-            r#"{ "type": "BufferGeometry", "positions": [0,0,0, 1,0,0, 0,1,0], "uvs": [0,0, 1,0] }"#,
-        ),
+        &with_geometry(r#"{ "type": "BufferGeometry", "positions": [0,0,0, 1,0,0, 0,1,0], "uvs": [0,0, 1,0] }"#),
         "/objects/0/geometry/uvs",
         "3 vertices need 6",
     );
@@ -870,38 +660,22 @@ fn tone_mapping_rules() {
         "/toneMapping",
         "tone mapping belongs to the threejs model",
     );
-    assert_invalid(
-        r#"{ "toneMapping": "aces" }"#,
-        "/toneMapping",
-        "\"aces\" is not supported yet",
-    );
+    assert_invalid(r#"{ "toneMapping": "aces" }"#, "/toneMapping", "\"aces\" is not supported yet");
     for name in ["reinhard", "cineon", "agx", "neutral"] {
-        assert_invalid(
-            &format!(r#"{{ "toneMapping": "{name}" }}"#),
-            "/toneMapping",
-            "not supported yet",
-        );
+        assert_invalid(&format!(r#"{{ "toneMapping": "{name}" }}"#), "/toneMapping", "not supported yet");
     }
-    assert_invalid(
-        r#"{ "toneMapping": "filmic" }"#,
-        "/toneMapping",
-        "expected one of",
-    );
+    assert_invalid(r#"{ "toneMapping": "filmic" }"#, "/toneMapping", "expected one of");
 }
 
 #[test]
 fn shading_and_flat_shading_conflict() {
     assert_invalid(
-        &with_material(
-            r#"{ "type": "MeshPhongMaterial", "shading": "gouraud", "flatShading": true }"#,
-        ),
+        &with_material(r#"{ "type": "MeshPhongMaterial", "shading": "gouraud", "flatShading": true }"#),
         "/objects/0/material/flatShading",
         "conflicts with shading \"gouraud\"",
     );
     assert_invalid(
-        &with_material(
-            r#"{ "type": "MeshPhongMaterial", "shading": "flat", "flatShading": false }"#,
-        ),
+        &with_material(r#"{ "type": "MeshPhongMaterial", "shading": "flat", "flatShading": false }"#),
         "/objects/0/material/flatShading",
         "conflicts",
     );
@@ -935,57 +709,25 @@ fn fields_of_other_material_types() {
 #[test]
 fn value_ranges() {
     let light = |l: &str| format!(r#"{{ "lights": [ {l} ] }}"#);
-    assert_invalid(
-        &light(r#"{ "type": "SpotLight", "angle": 0 }"#),
-        "/lights/0/angle",
-        "(0, 90]",
-    );
-    assert_invalid(
-        &light(r#"{ "type": "SpotLight", "angle": 91 }"#),
-        "/lights/0/angle",
-        "(0, 90]",
-    );
+    assert_invalid(&light(r#"{ "type": "SpotLight", "angle": 0 }"#), "/lights/0/angle", "(0, 90]");
+    assert_invalid(&light(r#"{ "type": "SpotLight", "angle": 91 }"#), "/lights/0/angle", "(0, 90]");
     assert!(parse(&light(r#"{ "type": "SpotLight", "angle": 90 }"#)).is_ok());
-    assert_invalid(
-        &light(r#"{ "type": "SpotLight", "penumbra": 1.5 }"#),
-        "/lights/0/penumbra",
-        "[0, 1]",
-    );
-    assert_invalid(
-        &light(r#"{ "type": "PointLight", "decay": -1 }"#),
-        "/lights/0/decay",
-        "≥ 0",
-    );
-    assert_invalid(
-        &light(r#"{ "type": "PointLight", "distance": -1 }"#),
-        "/lights/0/distance",
-        "≥ 0",
-    );
+    assert_invalid(&light(r#"{ "type": "SpotLight", "penumbra": 1.5 }"#), "/lights/0/penumbra", "[0, 1]");
+    assert_invalid(&light(r#"{ "type": "PointLight", "decay": -1 }"#), "/lights/0/decay", "≥ 0");
+    assert_invalid(&light(r#"{ "type": "PointLight", "distance": -1 }"#), "/lights/0/distance", "≥ 0");
     assert_invalid(
         &light(r#"{ "type": "PointLight", "attenuation": [0, 0, 0] }"#),
         "/lights/0/attenuation",
         "not be all 0",
     );
-    assert_invalid(
-        &light(r#"{ "type": "PointLight", "attenuation": [1, -1, 0] }"#),
-        "/lights/0/attenuation/1",
-        "≥ 0",
-    );
+    assert_invalid(&light(r#"{ "type": "PointLight", "attenuation": [1, -1, 0] }"#), "/lights/0/attenuation/1", "≥ 0");
     assert_invalid(
         &light(r#"{ "type": "DirectionalLight", "position": [0, 0, 0] }"#),
         "/lights/0/position",
         "must differ",
     );
-    assert_invalid(
-        &light(r#"{ "type": "AmbientLight", "color": [1, 0.5, -0.1] }"#),
-        "/lights/0/color/2",
-        "≥ 0",
-    );
-    assert_invalid(
-        &light(r##"{ "type": "AmbientLight", "color": "#fff" }"##),
-        "/lights/0/color",
-        "#rrggbb",
-    );
+    assert_invalid(&light(r#"{ "type": "AmbientLight", "color": [1, 0.5, -0.1] }"#), "/lights/0/color/2", "≥ 0");
+    assert_invalid(&light(r##"{ "type": "AmbientLight", "color": "#fff" }"##), "/lights/0/color", "#rrggbb");
     let cam = |c: &str| format!(r#"{{ "camera": {{ "type": "PerspectiveCamera", {c} }} }}"#);
     assert_invalid(&cam(r#""near": 0"#), "/camera/near", "> 0");
     assert_invalid(&cam(r#""near": 5, "far": 5"#), "/camera/far", "> near");
@@ -993,11 +735,7 @@ fn value_ranges() {
     assert_invalid(&cam(r#""fov": 180"#), "/camera/fov", "(0, 180)");
     assert_invalid(&cam(r#""fov": 0"#), "/camera/fov", "(0, 180)");
     assert_invalid(&cam(r#""up": [0, 0, 0]"#), "/camera/up", "[0, 0, 0]");
-    assert_invalid(
-        &cam(r#""position": [1, 1, 1], "lookAt": [1, 1, 1]"#),
-        "/camera/lookAt",
-        "differ",
-    );
+    assert_invalid(&cam(r#""position": [1, 1, 1], "lookAt": [1, 1, 1]"#), "/camera/lookAt", "differ");
     assert_invalid(
         &with_material(r#"{ "type": "MeshBasicMaterial", "opacity": 1.5 }"#),
         "/objects/0/material/opacity",
@@ -1008,61 +746,25 @@ fn value_ranges() {
         "/objects/0/material/shininess",
         "≥ 0",
     );
-    assert_invalid(
-        r#"{ "objects": [ { "scale": 0 } ] }"#,
-        "/objects/0/scale",
-        "must not be 0",
-    );
-    assert_invalid(
-        r#"{ "objects": [ { "scale": "big" } ] }"#,
-        "/objects/0/scale",
-        "a number or an array of 3 numbers",
-    );
-    assert_invalid(
-        r#"{ "toneMappingExposure": -1 }"#,
-        "/toneMappingExposure",
-        "≥ 0",
-    );
+    assert_invalid(r#"{ "objects": [ { "scale": 0 } ] }"#, "/objects/0/scale", "must not be 0");
+    assert_invalid(r#"{ "objects": [ { "scale": "big" } ] }"#, "/objects/0/scale", "a number or an array of 3 numbers");
+    assert_invalid(r#"{ "toneMappingExposure": -1 }"#, "/toneMappingExposure", "≥ 0");
 }
 
 #[test]
 fn too_many_lights() {
     let lights = vec![r#"{ "type": "AmbientLight" }"#; 257].join(",");
-    assert_invalid(
-        &format!(r#"{{ "lights": [{lights}] }}"#),
-        "/lights",
-        "257 lights, over the limit of 256",
-    );
+    assert_invalid(&format!(r#"{{ "lights": [{lights}] }}"#), "/lights", "257 lights, over the limit of 256");
 }
 
 #[test]
 fn model_file_paths() {
     let file_geometry = |p: &str| with_geometry(&format!(r#"{{ "type": "file", "path": "{p}" }}"#));
-    assert_invalid(
-        &file_geometry("../secret.obj"),
-        "/objects/0/geometry/path",
-        "path outside the scene's folder",
-    );
-    assert_invalid(
-        &file_geometry("models/../../x.obj"),
-        "/objects/0/geometry/path",
-        "path outside the scene's folder",
-    );
-    assert_invalid(
-        &file_geometry("/etc/passwd"),
-        "/objects/0/geometry/path",
-        "path outside the scene's folder",
-    );
-    assert_invalid(
-        &file_geometry("C:/x.obj"),
-        "/objects/0/geometry/path",
-        "path outside the scene's folder",
-    );
-    assert_invalid(
-        &file_geometry("models/bunny.obj"),
-        "/objects/0/geometry/path",
-        "model files are not supported yet",
-    );
+    assert_invalid(&file_geometry("../secret.obj"), "/objects/0/geometry/path", "path outside the scene's folder");
+    assert_invalid(&file_geometry("models/../../x.obj"), "/objects/0/geometry/path", "path outside the scene's folder");
+    assert_invalid(&file_geometry("/etc/passwd"), "/objects/0/geometry/path", "path outside the scene's folder");
+    assert_invalid(&file_geometry("C:/x.obj"), "/objects/0/geometry/path", "path outside the scene's folder");
+    assert_invalid(&file_geometry("models/bunny.obj"), "/objects/0/geometry/path", "model files are not supported yet");
     assert_invalid(
         &file_geometry("models/./../bunny.obj"),
         "/objects/0/geometry/path",
@@ -1081,17 +783,10 @@ fn nested(depth: usize) -> String {
 
 #[test]
 fn node_depth_limit() {
-    let limits = Limits {
-        max_node_depth: 3,
-        ..Limits::default()
-    };
+    let limits = Limits { max_node_depth: 3, ..Limits::default() };
     assert!(parse_native(&nested(3), file(), &limits).is_ok());
     let e = err_with(&nested(4), &limits);
-    check_invalid(
-        &e,
-        "/objects/0/children/0/children/0/children/0",
-        "nest 4 deep, over the limit of 3",
-    );
+    check_invalid(&e, "/objects/0/children/0/children/0/children/0", "nest 4 deep, over the limit of 3");
     // Deeper than serde_json's nesting limit: a clean syntax error, no stack overflow.
     let e = err(&nested(200));
     assert!(e.line_column().is_some(), "{e}");
@@ -1102,51 +797,22 @@ fn node_depth_limit() {
 
 #[test]
 fn node_count_and_mesh_size_limits() {
-    let limits = Limits {
-        max_nodes: 3,
-        ..Limits::default()
-    };
-    let e = err_with(
-        r#"{ "objects": [ {}, { "children": [ {}, {} ] } ] }"#,
-        &limits,
-    );
+    let limits = Limits { max_nodes: 3, ..Limits::default() };
+    let e = err_with(r#"{ "objects": [ {}, { "children": [ {}, {} ] } ] }"#, &limits);
     check_invalid(&e, "/objects/1/children/1", "more than 3 objects");
     // Vertices are summed over every mesh in the scene.
-    let limits = Limits {
-        max_vertices: 1000,
-        ..Limits::default()
-    };
+    let limits = Limits { max_vertices: 1000, ..Limits::default() };
     let sphere = r#"{ "geometry": { "type": "SphereGeometry" } }"#; // 561 vertices
-    assert!(parse_native(
-        &format!(r#"{{ "objects": [ {sphere} ] }}"#),
-        file(),
-        &limits
-    )
-    .is_ok());
+    assert!(parse_native(&format!(r#"{{ "objects": [ {sphere} ] }}"#), file(), &limits).is_ok());
+    let e = err_with(&format!(r#"{{ "objects": [ {sphere}, {sphere} ] }}"#), &limits);
+    check_invalid(&e, "/objects/1/geometry", "brings the scene to 1122, over the limit of 1000");
+    let limits = Limits { max_triangles: 1, ..Limits::default() };
     let e = err_with(
-        &format!(r#"{{ "objects": [ {sphere}, {sphere} ] }}"#),
-        &limits,
-    );
-    check_invalid(
-        &e,
-        "/objects/1/geometry",
-        "brings the scene to 1122, over the limit of 1000",
-    );
-    let limits = Limits {
-        max_triangles: 1,
-        ..Limits::default()
-    };
-    let e = err_with(
-        &with_geometry(
-            r#"{ "type": "BufferGeometry", "positions": [0,0,0, 1,0,0, 0,1,0, 0,0,1, 1,0,1, 0,1,1] }"#,
-        ),
+        &with_geometry(r#"{ "type": "BufferGeometry", "positions": [0,0,0, 1,0,0, 0,1,0, 0,0,1, 1,0,1, 0,1,1] }"#),
         &limits,
     );
     check_invalid(&e, "/objects/0/geometry/positions", "2 triangles");
-    let limits = Limits {
-        max_input_bytes: 10,
-        ..Limits::default()
-    };
+    let limits = Limits { max_input_bytes: 10, ..Limits::default() };
     let e = err_with(EXAMPLE, &limits);
     assert!(e.to_string().contains("over the input limit"), "{e}");
 }
@@ -1167,13 +833,20 @@ fn no_input_panics() {
             }
         }
     }
-    for weird in ["null", "1", "\"x\"", "{\"objects\": [null]}", "{\"lights\": [[]]}", "{\"materials\": []}",
+    for weird in [
+        "null",
+        "1",
+        "\"x\"",
+        "{\"objects\": [null]}",
+        "{\"lights\": [[]]}",
+        "{\"materials\": []}",
         "{\"objects\": [{\"geometry\": {\"type\": \"SphereGeometry\", \"widthSegments\": 4294967296}}]}",
         "{\"objects\": [{\"geometry\": {\"type\": \"IcosahedronGeometry\", \"detail\": 4294967295}}]}",
         "{\"objects\": [{\"geometry\": {\"type\": \"PlaneGeometry\", \"width\": 1e308, \"height\": 1e308}}]}",
         "{\"objects\": [{\"position\": [1e308, 0, 0], \"scale\": 1e308, \"geometry\": {\"type\": \"BoxGeometry\"}}]}",
         "{\"camera\": {\"type\": \"OrthographicCamera\", \"left\": 1, \"right\": 1}}",
-        "{\"objects\": [{\"geometry\": {\"type\": \"TorusKnotGeometry\", \"p\": 0}}]}"] {
+        "{\"objects\": [{\"geometry\": {\"type\": \"TorusKnotGeometry\", \"p\": 0}}]}",
+    ] {
         let _ = parse(weird);
     }
 }
@@ -1184,10 +857,7 @@ struct TempDir(PathBuf);
 
 impl TempDir {
     fn new(tag: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!(
-            "shadekit-native-loader-{tag}-{}",
-            std::process::id()
-        ));
+        let dir = std::env::temp_dir().join(format!("shadekit-native-loader-{tag}-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         TempDir(dir)
     }
@@ -1217,22 +887,12 @@ fn load_dispatches_on_extension_and_content() {
     // No extension: sniffed as JSON.
     assert!(load(&dir.write("noext", EXAMPLE.as_bytes()), &limits).is_ok());
 
-    let three = dir.write(
-        "three.json",
-        br#"{ "metadata": { "version": 4.6, "type": "Object" }, "object": {} }"#,
-    );
+    let three = dir.write("three.json", br#"{ "metadata": { "version": 4.6, "type": "Object" }, "object": {} }"#);
     let e = load(&three, &limits).unwrap_err();
-    assert!(
-        e.to_string()
-            .ends_with("three.js JSON scenes are not supported yet"),
-        "{e}"
-    );
+    assert!(e.to_string().ends_with("three.js JSON scenes are not supported yet"), "{e}");
     for (name, what) in [("m.gltf", "glTF"), ("m.glb", "glTF"), ("m.obj", "OBJ")] {
         let e = load(&dir.write(name, b"whatever"), &limits).unwrap_err();
-        assert!(
-            e.to_string().contains(what) && e.to_string().contains("not supported yet"),
-            "{e}"
-        );
+        assert!(e.to_string().contains(what) && e.to_string().contains("not supported yet"), "{e}");
         assert_eq!(e.file(), dir.0.join(name));
     }
     let e = load(&dir.write("m.txt", b"hello"), &limits).unwrap_err();
@@ -1240,29 +900,15 @@ fn load_dispatches_on_extension_and_content() {
 
     let missing = dir.0.join("missing.json");
     let e = load(&missing, &limits).unwrap_err();
-    assert!(
-        e.to_string()
-            .starts_with(&format!("{}: cannot read: ", missing.display())),
-        "{e}"
-    );
+    assert!(e.to_string().starts_with(&format!("{}: cannot read: ", missing.display())), "{e}");
 
     let e = load(&dir.write("bad.json", b"{ \"model\": }"), &limits).unwrap_err();
     assert_eq!(e.line_column(), Some((1, 12)), "{e}");
 
-    let e = load(
-        &dir.write("latin1.json", b"{ \"model\": \"\xe9\" }"),
-        &limits,
-    )
-    .unwrap_err();
+    let e = load(&dir.write("latin1.json", b"{ \"model\": \"\xe9\" }"), &limits).unwrap_err();
     assert!(e.to_string().contains("UTF-8"), "{e}");
 
-    let small = Limits {
-        max_input_bytes: 100,
-        ..Limits::default()
-    };
+    let small = Limits { max_input_bytes: 100, ..Limits::default() };
     let e = load(&dir.write("big.json", EXAMPLE.as_bytes()), &small).unwrap_err();
-    assert!(
-        e.to_string().contains("over the input limit of 100 bytes"),
-        "{e}"
-    );
+    assert!(e.to_string().contains("over the input limit of 100 bytes"), "{e}");
 }

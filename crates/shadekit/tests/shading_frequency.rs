@@ -21,7 +21,11 @@ const H: u32 = 64;
 const P: [[f64; 3]; 3] = [[-0.9, -0.8, 0.0], [0.9, -0.8, 0.0], [0.0, 0.9, 0.0]];
 
 fn normals() -> [DVec3; 3] {
-    [DVec3::new(-0.5, -0.3, 1.0).normalize(), DVec3::new(0.6, -0.2, 1.0).normalize(), DVec3::new(0.0, 0.7, 1.0).normalize()]
+    [
+        DVec3::new(-0.5, -0.3, 1.0).normalize(),
+        DVec3::new(0.6, -0.2, 1.0).normalize(),
+        DVec3::new(0.0, 0.7, 1.0).normalize(),
+    ]
 }
 
 fn light() -> DVec3 {
@@ -40,7 +44,11 @@ fn scene(shading: Shading, perspective: bool, with_normals: bool) -> Scene {
         },
         world: look_at_matrix(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::Y),
     });
-    s.lights.push(Light { color: Vec3::ONE, intensity: 1.0, kind: LightKind::Directional { position: light(), target: DVec3::ZERO } });
+    s.lights.push(Light {
+        color: Vec3::ONE,
+        intensity: 1.0,
+        kind: LightKind::Directional { position: light(), target: DVec3::ZERO },
+    });
     let mut m = Material::new(MaterialKind::Lambert);
     m.shading = shading;
     s.materials.push(m);
@@ -102,7 +110,10 @@ fn compare(shading: Shading, perspective: bool, expected: impl Fn([f64; 3]) -> f
             let Some(b) = pixel_barycentrics(&s, x, y) else { continue };
             let want = byte(expected(b));
             let got = frame.pixel(x, y)[0] as i32;
-            assert!((got - want).abs() <= 1, "{shading:?} perspective={perspective} pixel ({x},{y}): got {got}, closed form {want}");
+            assert!(
+                (got - want).abs() <= 1,
+                "{shading:?} perspective={perspective} pixel ({x},{y}): got {got}, closed form {want}"
+            );
             checked += 1;
         }
     }
@@ -160,12 +171,21 @@ fn distinct_colours(model: LightingModel, kind: MaterialKind, with_point_light: 
         projection: Projection::Perspective { fov: 40.0, near: 0.1, far: 20.0, aspect: None, zoom: 1.0 },
         world: look_at_matrix(DVec3::new(0.0, 0.0, 3.2), DVec3::ZERO, DVec3::Y),
     });
-    s.lights.push(Light { color: Vec3::ONE, intensity: 0.8, kind: LightKind::Directional { position: DVec3::new(1.0, 2.0, 3.0), target: DVec3::ZERO } });
+    s.lights.push(Light {
+        color: Vec3::ONE,
+        intensity: 0.8,
+        kind: LightKind::Directional { position: DVec3::new(1.0, 2.0, 3.0), target: DVec3::ZERO },
+    });
     if with_point_light {
         s.lights.push(Light {
             color: Vec3::ONE,
             intensity: 2.0,
-            kind: LightKind::Point { position: DVec3::new(0.5, 0.5, 1.5), distance: 0.0, decay: 2.0, attenuation: [1.0, 0.5, 0.0] },
+            kind: LightKind::Point {
+                position: DVec3::new(0.5, 0.5, 1.5),
+                distance: 0.0,
+                decay: 2.0,
+                attenuation: [1.0, 0.5, 0.0],
+            },
         });
     }
     let mut m = Material::new(kind);

@@ -19,7 +19,10 @@ fn rgb(frame: &Frame, aov: Aov, x: u32, y: u32) -> [u8; 3] {
 fn the_quiz_washes_out_to_white_with_red_and_green_marked() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/washout.json");
     let scene = load(&path, &Limits::default()).unwrap();
-    let options = RenderOptions { aovs: vec![Aov::Ambient, Aov::Diffuse, Aov::Specular, Aov::Emissive, Aov::Washout], ..Default::default() };
+    let options = RenderOptions {
+        aovs: vec![Aov::Ambient, Aov::Diffuse, Aov::Specular, Aov::Emissive, Aov::Washout],
+        ..Default::default()
+    };
     let frame = render(&scene, &options).unwrap();
     // The square spans x ∈ [−1.8, −0.2] of the 4-unit-wide view: pixel (120, 120) is its centre.
     let (x, y) = (120, 120);

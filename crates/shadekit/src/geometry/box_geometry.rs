@@ -34,11 +34,7 @@ impl BoxGeometry {
     /// The six faces in three.js's order (px, nx, py, ny, pz, nz).
     fn faces(&self) -> [Face; 6] {
         let (w, h, d) = (self.width, self.height, self.depth);
-        let (ws, hs, ds) = (
-            self.width_segments,
-            self.height_segments,
-            self.depth_segments,
-        );
+        let (ws, hs, ds) = (self.width_segments, self.height_segments, self.depth_segments);
         let face = |u, v, wa, udir, vdir, width, height, depth, grid_x, grid_y| Face {
             u,
             v,
@@ -66,10 +62,7 @@ impl BoxGeometry {
     pub fn counts(&self) -> (u64, u64) {
         self.faces().iter().fold((0u64, 0u64), |(v, t), f| {
             let (gx, gy) = (f.grid_x as u64, f.grid_y as u64);
-            (
-                v.saturating_add((gx + 1).saturating_mul(gy + 1)),
-                t.saturating_add((2 * gx).saturating_mul(gy)),
-            )
+            (v.saturating_add((gx + 1).saturating_mul(gy + 1)), t.saturating_add((2 * gx).saturating_mul(gy)))
         })
     }
 
@@ -101,12 +94,7 @@ fn build_face(out: &mut Buffers, f: &Face, material_index: u32) {
             p[f.u] = x * f.udir;
             p[f.v] = y * f.vdir;
             p[f.w] = depth_half;
-            out.vertex(
-                p,
-                n,
-                ix as f64 / f.grid_x as f64,
-                1.0 - iy as f64 / f.grid_y as f64,
-            );
+            out.vertex(p, n, ix as f64 / f.grid_x as f64, 1.0 - iy as f64 / f.grid_y as f64);
         }
     }
 
@@ -134,31 +122,12 @@ mod tests {
         let mesh = BoxGeometry::default().build();
         assert_eq!(mesh.vertex_count(), 24);
         let first: Vec<[f32; 3]> = mesh.positions[..4].iter().map(|p| p.to_array()).collect();
-        assert_eq!(
-            first,
-            [
-                [0.5, 0.5, 0.5],
-                [0.5, 0.5, -0.5],
-                [0.5, -0.5, 0.5],
-                [0.5, -0.5, -0.5]
-            ]
-        );
+        assert_eq!(first, [[0.5, 0.5, 0.5], [0.5, 0.5, -0.5], [0.5, -0.5, 0.5], [0.5, -0.5, -0.5]]);
         assert_eq!(mesh.indices[..6], [0, 2, 1, 2, 3, 1]);
-        let uvs: Vec<[f32; 2]> = mesh.uvs.as_ref().unwrap()[..4]
-            .iter()
-            .map(|uv| uv.to_array())
-            .collect();
+        let uvs: Vec<[f32; 2]> = mesh.uvs.as_ref().unwrap()[..4].iter().map(|uv| uv.to_array()).collect();
         assert_eq!(uvs, [[0.0, 1.0], [1.0, 1.0], [0.0, 0.0], [1.0, 0.0]]);
-        assert!(mesh.normals.as_ref().unwrap()[..4]
-            .iter()
-            .all(|n| n.to_array() == [1.0, 0.0, 0.0]));
-        let groups: Vec<Group> = (0..6)
-            .map(|k| Group {
-                start: 6 * k,
-                count: 6,
-                material_index: k,
-            })
-            .collect();
+        assert!(mesh.normals.as_ref().unwrap()[..4].iter().all(|n| n.to_array() == [1.0, 0.0, 0.0]));
+        let groups: Vec<Group> = (0..6).map(|k| Group { start: 6 * k, count: 6, material_index: k }).collect();
         assert_eq!(mesh.groups, groups);
         assert_well_formed(&mesh, (24, 12), "unit box");
     }
@@ -167,14 +136,8 @@ mod tests {
     fn face_normals_in_order() {
         let mesh = BoxGeometry::default().build();
         let normals = mesh.normals.as_ref().unwrap();
-        let expected = [
-            [1.0, 0.0, 0.0],
-            [-1.0, 0.0, 0.0],
-            [0.0, 1.0, 0.0],
-            [0.0, -1.0, 0.0],
-            [0.0, 0.0, 1.0],
-            [0.0, 0.0, -1.0],
-        ];
+        let expected =
+            [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, -1.0]];
         for (face, n) in expected.iter().enumerate() {
             assert_eq!(normals[4 * face].to_array(), *n, "face {face}");
         }
@@ -204,15 +167,9 @@ mod tests {
 
     #[test]
     fn zero_segments_follow_three_js() {
-        let b = BoxGeometry {
-            width_segments: 0,
-            ..Default::default()
-        };
+        let b = BoxGeometry { width_segments: 0, ..Default::default() };
         let mesh = b.build();
-        assert_eq!(
-            (mesh.vertex_count() as u64, mesh.triangle_count() as u64),
-            b.counts()
-        );
+        assert_eq!((mesh.vertex_count() as u64, mesh.triangle_count() as u64), b.counts());
         assert_eq!(b.counts(), (2 * 4 + 4 * 2, 4));
         assert!(mesh.validate().is_err(), "NaN vertices must not validate");
     }
@@ -220,12 +177,7 @@ mod tests {
     #[test]
     fn huge_counts_saturate() {
         let m = u32::MAX;
-        let b = BoxGeometry {
-            width_segments: m,
-            height_segments: m,
-            depth_segments: m,
-            ..Default::default()
-        };
+        let b = BoxGeometry { width_segments: m, height_segments: m, depth_segments: m, ..Default::default() };
         assert_eq!(b.counts(), (u64::MAX, u64::MAX));
     }
 }

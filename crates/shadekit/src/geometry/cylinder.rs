@@ -103,11 +103,7 @@ impl CylinderGeometry {
     fn cap(&self, out: &mut Buffers, top: bool) {
         let rs = self.radial_segments;
         let group_start = out.indices.len() as u32;
-        let radius = if top {
-            self.radius_top
-        } else {
-            self.radius_bottom
-        };
+        let radius = if top { self.radius_top } else { self.radius_bottom };
         let sign = if top { 1.0 } else { -1.0 };
         let y = self.height / 2.0 * sign;
 
@@ -121,12 +117,7 @@ impl CylinderGeometry {
             let theta = u * self.theta_length + self.theta_start;
             let (sin, cos) = (theta.sin(), theta.cos());
             // The uv disc is mirrored in v on the bottom cap, so both read upright from outside.
-            out.vertex(
-                [radius * sin, y, radius * cos],
-                [0.0, sign, 0.0],
-                cos * 0.5 + 0.5,
-                sin * 0.5 * sign + 0.5,
-            );
+            out.vertex([radius * sin, y, radius * cos], [0.0, sign, 0.0], cos * 0.5 + 0.5, sin * 0.5 * sign + 0.5);
         }
 
         for x in 0..rs {
@@ -167,21 +158,9 @@ mod tests {
         let mesh = c.build();
         assert_well_formed(&mesh, c.counts(), "default cylinder");
         let groups = [
-            Group {
-                start: 0,
-                count: 192,
-                material_index: 0,
-            },
-            Group {
-                start: 192,
-                count: 96,
-                material_index: 1,
-            },
-            Group {
-                start: 288,
-                count: 96,
-                material_index: 2,
-            },
+            Group { start: 0, count: 192, material_index: 0 },
+            Group { start: 192, count: 96, material_index: 1 },
+            Group { start: 288, count: 96, material_index: 2 },
         ];
         assert_eq!(mesh.groups, groups);
         // Vertex 0: θ = 0 on the top ring is at +z.
@@ -194,15 +173,8 @@ mod tests {
             cylinder(0.0, 1.0, 8, 3),
             cylinder(1.0, 0.0, 5, 1),
             cylinder(0.5, 1.5, 7, 2),
-            CylinderGeometry {
-                open_ended: true,
-                ..cylinder(1.0, 0.5, 6, 2)
-            },
-            CylinderGeometry {
-                theta_start: PI / 4.0,
-                theta_length: PI,
-                ..cylinder(1.0, 1.5, 5, 1)
-            },
+            CylinderGeometry { open_ended: true, ..cylinder(1.0, 0.5, 6, 2) },
+            CylinderGeometry { theta_start: PI / 4.0, theta_length: PI, ..cylinder(1.0, 1.5, 5, 1) },
         ];
         for (k, c) in cases.iter().enumerate() {
             assert_well_formed(&c.build(), c.counts(), &format!("cylinder {k}"));
@@ -210,13 +182,7 @@ mod tests {
         // Cone: the apex row keeps only its lower triangles and there is no top cap.
         assert_eq!(cases[0].counts(), (9 * 4 + 17, 8 * 5 + 8));
         let cone = cases[0].build();
-        assert_eq!(
-            cone.groups
-                .iter()
-                .map(|g| g.material_index)
-                .collect::<Vec<_>>(),
-            [0, 2]
-        );
+        assert_eq!(cone.groups.iter().map(|g| g.material_index).collect::<Vec<_>>(), [0, 2]);
         // Open-ended: the torso only.
         assert_eq!(cases[3].counts(), (21, 24));
         assert_eq!(cases[3].build().groups.len(), 1);
@@ -228,37 +194,17 @@ mod tests {
         assert_eq!(c.counts(), (10, 0));
         let mesh = c.build();
         assert_eq!(mesh.triangle_count(), 0);
-        assert_eq!(
-            mesh.groups,
-            [Group {
-                start: 0,
-                count: 0,
-                material_index: 0
-            }]
-        );
+        assert_eq!(mesh.groups, [Group { start: 0, count: 0, material_index: 0 }]);
     }
 
     #[test]
     fn counts_match_build() {
-        for (rt, rb) in [
-            (1.0, 1.0),
-            (0.0, 1.0),
-            (1.0, 0.0),
-            (0.0, 0.0),
-            (-1.0, f64::NAN),
-        ] {
+        for (rt, rb) in [(1.0, 1.0), (0.0, 1.0), (1.0, 0.0), (0.0, 0.0), (-1.0, f64::NAN)] {
             for open_ended in [false, true] {
                 for (radial, height) in [(0, 0), (0, 2), (3, 0), (3, 1), (4, 3)] {
-                    let c = CylinderGeometry {
-                        open_ended,
-                        ..cylinder(rt, rb, radial, height)
-                    };
+                    let c = CylinderGeometry { open_ended, ..cylinder(rt, rb, radial, height) };
                     let mesh = c.build();
-                    assert_eq!(
-                        (mesh.vertex_count() as u64, mesh.triangle_count() as u64),
-                        c.counts(),
-                        "{c:?}"
-                    );
+                    assert_eq!((mesh.vertex_count() as u64, mesh.triangle_count() as u64), c.counts(), "{c:?}");
                 }
             }
         }

@@ -26,11 +26,7 @@ pub(super) fn scale(a: D3, s: f64) -> D3 {
 
 /// `Vector3.crossVectors(a, b)`.
 pub(super) fn cross(a: D3, b: D3) -> D3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 }
 
 pub(super) fn length(a: D3) -> f64 {
@@ -46,11 +42,7 @@ pub(super) fn normalize(a: D3) -> D3 {
 
 /// `Vector3.lerp(b, t)` on a copy of `a`: `a + (b − a)·t`, per component.
 pub(super) fn lerp(a: D3, b: D3, t: f64) -> D3 {
-    [
-        a[0] + (b[0] - a[0]) * t,
-        a[1] + (b[1] - a[1]) * t,
-        a[2] + (b[2] - a[2]) * t,
-    ]
+    [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t]
 }
 
 /// `Math.min(a, b)` (NaN wins; the sign of zero does not matter to our callers).
@@ -127,11 +119,7 @@ impl Buffers {
     /// Adds a group covering the indices pushed since `start` (three.js's `addGroup`).
     pub fn group_since(&mut self, start: u32, material_index: u32) {
         let count = self.indices.len() as u32 - start;
-        self.groups.push(super::Group {
-            start,
-            count,
-            material_index,
-        });
+        self.groups.push(super::Group { start, count, material_index });
     }
 
     pub fn into_mesh(self) -> super::Mesh {

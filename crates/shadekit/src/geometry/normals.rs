@@ -59,22 +59,14 @@ pub fn compute_vertex_normals(mesh: &mut Mesh) {
         if ia >= count || ib >= count || ic >= count {
             continue;
         }
-        let (a, b, c) = (
-            f64x3(mesh.positions[ia]),
-            f64x3(mesh.positions[ib]),
-            f64x3(mesh.positions[ic]),
-        );
+        let (a, b, c) = (f64x3(mesh.positions[ia]), f64x3(mesh.positions[ib]), f64x3(mesh.positions[ic]));
         let Some((n, double_area)) = unit_cross(a, b, c) else {
             continue;
         };
         let (ab, ac, bc) = (sub(b, a), sub(c, a), sub(c, b));
         // The angle between edges e and f is atan2(|e × f|, e · f); |e × f| is the same doubled
         // area at every corner. atan2 stays accurate for angles near 0 and π, where acos does not.
-        let angles = [
-            double_area.atan2(dot(ab, ac)),
-            double_area.atan2(-dot(ab, bc)),
-            double_area.atan2(dot(ac, bc)),
-        ];
+        let angles = [double_area.atan2(dot(ab, ac)), double_area.atan2(-dot(ab, bc)), double_area.atan2(dot(ac, bc))];
         for (&i, angle) in [ia, ib, ic].iter().zip(angles) {
             let s = &mut sums[i];
             for k in 0..3 {
@@ -89,11 +81,7 @@ pub fn compute_vertex_normals(mesh: &mut Mesh) {
         .zip(&first_face)
         .map(|(&s, &first)| {
             let len = length(s);
-            let n = if len > 0.0 && len.is_finite() {
-                scale(s, 1.0 / len)
-            } else {
-                first.unwrap_or(FALLBACK_NORMAL)
-            };
+            let n = if len > 0.0 && len.is_finite() { scale(s, 1.0 / len) } else { first.unwrap_or(FALLBACK_NORMAL) };
             f32x3(n)
         })
         .collect();
@@ -117,21 +105,11 @@ mod tests {
     /// face −x, −y, −z. The z = 0 face is split so that two triangles (45° each) meet at the
     /// corner, where each other face has one (90°).
     fn corner() -> Mesh {
-        let positions = vec![
-            Vec3::ZERO,
-            Vec3::X,
-            Vec3::Y,
-            Vec3::Z,
-            Vec3::new(1.0, 1.0, 0.0),
-        ];
+        let positions = vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z, Vec3::new(1.0, 1.0, 0.0)];
         // z = 0 face (normal −z): (0, Y, X+Y) and (0, X+Y, X), counter-clockwise seen from −z.
         // y = 0 face (normal −y): (0, X, Z). x = 0 face (normal −x): (0, Z, Y).
         let indices = vec![0, 2, 4, 0, 4, 1, 0, 1, 3, 0, 3, 2];
-        Mesh {
-            positions,
-            indices,
-            ..Default::default()
-        }
+        Mesh { positions, indices, ..Default::default() }
     }
 
     #[test]
@@ -142,12 +120,7 @@ mod tests {
         let expected = -Vec3::ONE.normalize();
         assert!((n - expected).length() < 1e-6, "{n}");
         // Area weighting would count the split face twice and lean towards −z.
-        assert!(mesh
-            .normals
-            .as_ref()
-            .unwrap()
-            .iter()
-            .all(|n| (n.length() - 1.0).abs() < 1e-6));
+        assert!(mesh.normals.as_ref().unwrap().iter().all(|n| (n.length() - 1.0).abs() < 1e-6));
     }
 
     #[test]
@@ -167,21 +140,11 @@ mod tests {
 
     #[test]
     fn degenerate_and_unused_vertices_get_a_fallback() {
-        let positions = vec![
-            Vec3::ZERO,
-            Vec3::X,
-            Vec3::Y,
-            Vec3::new(5.0, 5.0, 5.0),
-            Vec3::new(2.0, 0.0, 0.0),
-        ];
+        let positions = vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::new(5.0, 5.0, 5.0), Vec3::new(2.0, 0.0, 0.0)];
         // Triangle 0 is fine; (1, 4, 1) is degenerate; 3 is unused; an out-of-range triangle
         // is skipped.
         let indices = vec![0, 1, 2, 1, 4, 1, 0, 1, 9];
-        let mut mesh = Mesh {
-            positions,
-            indices,
-            ..Default::default()
-        };
+        let mut mesh = Mesh { positions, indices, ..Default::default() };
         compute_vertex_normals(&mut mesh);
         let n = mesh.normals.as_ref().unwrap();
         assert_eq!(n[0], Vec3::Z);
@@ -193,17 +156,8 @@ mod tests {
     #[test]
     fn cancelling_faces_use_the_first_face() {
         let positions = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
-        let mut mesh = Mesh {
-            positions,
-            indices: vec![0, 2, 1, 0, 1, 2],
-            ..Default::default()
-        };
+        let mut mesh = Mesh { positions, indices: vec![0, 2, 1, 0, 1, 2], ..Default::default() };
         compute_vertex_normals(&mut mesh);
-        assert!(mesh
-            .normals
-            .as_ref()
-            .unwrap()
-            .iter()
-            .all(|&n| n == -Vec3::Z));
+        assert!(mesh.normals.as_ref().unwrap().iter().all(|&n| n == -Vec3::Z));
     }
 }

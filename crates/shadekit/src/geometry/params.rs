@@ -19,7 +19,15 @@ pub struct SphereGeometry {
 
 impl Default for SphereGeometry {
     fn default() -> Self {
-        SphereGeometry { radius: 1.0, width_segments: 32, height_segments: 16, phi_start: 0.0, phi_length: 2.0 * PI, theta_start: 0.0, theta_length: PI }
+        SphereGeometry {
+            radius: 1.0,
+            width_segments: 32,
+            height_segments: 16,
+            phi_start: 0.0,
+            phi_length: 2.0 * PI,
+            theta_start: 0.0,
+            theta_length: PI,
+        }
     }
 }
 

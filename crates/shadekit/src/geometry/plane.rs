@@ -29,12 +29,7 @@ impl PlaneGeometry {
             for ix in 0..=gx {
                 let x = ix as f64 * segment_width - width_half;
                 // y grows downwards through the rows, so it is negated (row 0 at the top).
-                out.vertex(
-                    [x, -y, 0.0],
-                    [0.0, 0.0, 1.0],
-                    ix as f64 / gx as f64,
-                    1.0 - iy as f64 / gy as f64,
-                );
+                out.vertex([x, -y, 0.0], [0.0, 0.0, 1.0], ix as f64 / gx as f64, 1.0 - iy as f64 / gy as f64);
             }
         }
 
@@ -59,12 +54,7 @@ mod tests {
 
     #[test]
     fn three_by_two() {
-        let p = PlaneGeometry {
-            width: 2.0,
-            height: 1.0,
-            width_segments: 3,
-            height_segments: 2,
-        };
+        let p = PlaneGeometry { width: 2.0, height: 1.0, width_segments: 3, height_segments: 2 };
         assert_eq!(p.counts(), (12, 12));
         let mesh = p.build();
         assert_well_formed(&mesh, p.counts(), "plane");
@@ -74,12 +64,7 @@ mod tests {
         assert_eq!(mesh.positions[11].to_array(), [1.0, -0.5, 0.0]);
         assert_eq!(mesh.uvs.as_ref().unwrap()[0].to_array(), [0.0, 1.0]);
         assert_eq!(mesh.indices[..6], [0, 4, 1, 4, 5, 1]);
-        assert!(mesh
-            .normals
-            .as_ref()
-            .unwrap()
-            .iter()
-            .all(|n| n.to_array() == [0.0, 0.0, 1.0]));
+        assert!(mesh.normals.as_ref().unwrap().iter().all(|n| n.to_array() == [0.0, 0.0, 1.0]));
     }
 
     #[test]

@@ -17,8 +17,7 @@ use std::f64::consts::PI;
 use glam::Vec3;
 
 use super::jsmath::{
-    add, cross, f32x2, f32x3, f64x3, js_max, js_min, lerp, normalize, normalize_f32_normals, scale,
-    sub, D3,
+    add, cross, f32x2, f32x3, f64x3, js_max, js_min, lerp, normalize, normalize_f32_normals, scale, sub, D3,
 };
 use super::{IcosahedronGeometry, Mesh};
 
@@ -75,33 +74,15 @@ impl IcosahedronGeometry {
     }
 
     pub fn build(&self) -> Mesh {
-        polyhedron(
-            &icosahedron_vertices(),
-            &ICOSAHEDRON_FACES,
-            self.radius,
-            self.detail,
-            self.counts().0,
-        )
+        polyhedron(&icosahedron_vertices(), &ICOSAHEDRON_FACES, self.radius, self.detail, self.counts().0)
     }
 }
 
 /// three.js's `PolyhedronGeometry(vertices, indices, radius, detail)`.
-fn polyhedron(
-    base: &[D3],
-    faces: &[[usize; 3]],
-    radius: f64,
-    detail: u32,
-    vertex_count: u64,
-) -> Mesh {
+fn polyhedron(base: &[D3], faces: &[[usize; 3]], radius: f64, detail: u32, vertex_count: u64) -> Mesh {
     let mut points: Vec<D3> = Vec::with_capacity(vertex_count as usize);
     for face in faces {
-        subdivide_face(
-            &mut points,
-            base[face[0]],
-            base[face[1]],
-            base[face[2]],
-            detail,
-        );
+        subdivide_face(&mut points, base[face[0]], base[face[1]], base[face[2]], detail);
     }
 
     // Onto the sphere: normalise (times the reciprocal length), then scale.
@@ -151,13 +132,7 @@ fn subdivide_face(points: &mut Vec<D3>, a: D3, b: D3, c: D3, detail: u32) {
         let bj = lerp(b, c, t);
         let rows = cols - i;
         // At the apex (i = cols) rows is 0: three.js takes aj rather than dividing by 0.
-        let row = (0..=rows).map(|j| {
-            if j == 0 && i == cols {
-                aj
-            } else {
-                lerp(aj, bj, j as f64 / rows as f64)
-            }
-        });
+        let row = (0..=rows).map(|j| if j == 0 && i == cols { aj } else { lerp(aj, bj, j as f64 / rows as f64) });
         v.push(row.collect());
     }
 
@@ -186,15 +161,8 @@ fn inclination(p: D3) -> f64 {
 
 /// three.js's `generateUVs`, `correctUVs` and `correctSeam`, on the f64 points.
 fn uvs(points: &[D3]) -> Vec<[f64; 2]> {
-    let mut uvs: Vec<[f64; 2]> = points
-        .iter()
-        .map(|&p| {
-            [
-                azimuth(p) / 2.0 / PI + 0.5,
-                1.0 - (inclination(p) / PI + 0.5),
-            ]
-        })
-        .collect();
+    let mut uvs: Vec<[f64; 2]> =
+        points.iter().map(|&p| [azimuth(p) / 2.0 / PI + 0.5, 1.0 - (inclination(p) / PI + 0.5)]).collect();
 
     for (tri, tri_uv) in points.chunks_exact(3).zip(uvs.chunks_exact_mut(3)) {
         let centroid = scale(add(add(tri[0], tri[1]), tri[2]), 1.0 / 3.0);
@@ -249,10 +217,7 @@ mod tests {
     #[test]
     fn subdivided() {
         for detail in 1..=4 {
-            let g = IcosahedronGeometry {
-                radius: 2.5,
-                detail,
-            };
+            let g = IcosahedronGeometry { radius: 2.5, detail };
             let n = (detail + 1) as u64;
             assert_eq!(g.counts(), (60 * n * n, 20 * n * n));
             let mesh = g.build();
@@ -267,30 +232,16 @@ mod tests {
     #[test]
     fn uvs_in_range() {
         for detail in 0..=3 {
-            let mesh = IcosahedronGeometry {
-                radius: 1.0,
-                detail,
-            }
-            .build();
+            let mesh = IcosahedronGeometry { radius: 1.0, detail }.build();
             for uv in mesh.uvs.as_ref().unwrap() {
                 // The seam fix can push u up to 1.2.
-                assert!(
-                    (0.0..=1.2).contains(&uv.x) && (0.0..=1.0).contains(&uv.y),
-                    "{uv}"
-                );
+                assert!((0.0..=1.2).contains(&uv.x) && (0.0..=1.0).contains(&uv.y), "{uv}");
             }
         }
     }
 
     #[test]
     fn huge_detail_saturates() {
-        assert_eq!(
-            IcosahedronGeometry {
-                radius: 1.0,
-                detail: u32::MAX
-            }
-            .counts(),
-            (u64::MAX, u64::MAX)
-        );
+        assert_eq!(IcosahedronGeometry { radius: 1.0, detail: u32::MAX }.counts(), (u64::MAX, u64::MAX));
     }
 }

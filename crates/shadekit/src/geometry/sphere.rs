@@ -108,21 +108,14 @@ mod tests {
     use super::*;
 
     fn sphere(ws: u32, hs: u32) -> SphereGeometry {
-        SphereGeometry {
-            width_segments: ws,
-            height_segments: hs,
-            ..Default::default()
-        }
+        SphereGeometry { width_segments: ws, height_segments: hs, ..Default::default() }
     }
 
     #[test]
     fn four_by_two_index_list() {
         // SHADING.md §T9's example: the pole caps are single triangles.
         let mesh = sphere(4, 2).build();
-        assert_eq!(
-            mesh.indices,
-            [0, 5, 6, 1, 6, 7, 2, 7, 8, 3, 8, 9, 6, 5, 11, 7, 6, 12, 8, 7, 13, 9, 8, 14]
-        );
+        assert_eq!(mesh.indices, [0, 5, 6, 1, 6, 7, 2, 7, 8, 3, 8, 9, 6, 5, 11, 7, 6, 12, 8, 7, 13, 9, 8, 14]);
         assert_eq!(mesh.vertex_count(), 15);
         // Pole uvs are shifted half a segment: +0.5/wS on top, −0.5/wS at the bottom.
         let uvs = mesh.uvs.as_ref().unwrap();
@@ -153,11 +146,7 @@ mod tests {
 
     #[test]
     fn positions_and_normals() {
-        let mesh = SphereGeometry {
-            radius: 2.0,
-            ..sphere(8, 4)
-        }
-        .build();
+        let mesh = SphereGeometry { radius: 2.0, ..sphere(8, 4) }.build();
         let normals = mesh.normals.as_ref().unwrap();
         // Row 2 (the equator), column 0: φ = 0 gives (−r, 0, 0).
         let i = 2 * 9;
@@ -181,20 +170,9 @@ mod tests {
                 theta_length: PI / 2.0,
                 ..sphere(8, 6)
             },
-            SphereGeometry {
-                theta_length: PI / 2.0,
-                ..sphere(6, 4)
-            },
-            SphereGeometry {
-                theta_start: PI / 2.0,
-                theta_length: PI / 2.0,
-                ..sphere(7, 5)
-            },
-            SphereGeometry {
-                theta_start: PI / 3.0,
-                theta_length: 2.0 * PI / 3.0,
-                ..sphere(5, 3)
-            },
+            SphereGeometry { theta_length: PI / 2.0, ..sphere(6, 4) },
+            SphereGeometry { theta_start: PI / 2.0, theta_length: PI / 2.0, ..sphere(7, 5) },
+            SphereGeometry { theta_start: PI / 3.0, theta_length: 2.0 * PI / 3.0, ..sphere(5, 3) },
         ];
         for (k, s) in cases.iter().enumerate() {
             assert_well_formed(&s.build(), s.counts(), &format!("partial sphere {k}"));
@@ -206,16 +184,9 @@ mod tests {
         assert_eq!(cases[2].counts(), (48, 63));
         // A negative start still counts as a pole (three.js tests thetaStart > 0); such a sphere
         // folds over the pole, so only its counts are checked.
-        let folded = SphereGeometry {
-            theta_start: -0.25,
-            theta_length: 1.0,
-            ..sphere(5, 3)
-        };
+        let folded = SphereGeometry { theta_start: -0.25, theta_length: 1.0, ..sphere(5, 3) };
         assert_eq!(folded.counts(), (24, 25));
         let mesh = folded.build();
-        assert_eq!(
-            (mesh.vertex_count() as u64, mesh.triangle_count() as u64),
-            folded.counts()
-        );
+        assert_eq!((mesh.vertex_count() as u64, mesh.triangle_count() as u64), folded.counts());
     }
 }

@@ -19,11 +19,7 @@ fn position_on_curve(u: f64, p: f64, q: f64, radius: f64) -> D3 {
     let (cu, su) = (u.cos(), u.sin());
     let qu_over_p = q / p * u;
     let cs = qu_over_p.cos();
-    [
-        radius * (2.0 + cs) * 0.5 * cu,
-        radius * (2.0 + cs) * su * 0.5,
-        radius * qu_over_p.sin() * 0.5,
-    ]
+    [radius * (2.0 + cs) * 0.5 * cu, radius * (2.0 + cs) * su * 0.5, radius * qu_over_p.sin() * 0.5]
 }
 
 impl TorusKnotGeometry {
@@ -54,17 +50,9 @@ impl TorusKnotGeometry {
                 let v = j as f64 / rs as f64 * PI * 2.0;
                 let cx = -tube * v.cos();
                 let cy = tube * v.sin();
-                let vertex = [
-                    p1[0] + (cx * n[0] + cy * b[0]),
-                    p1[1] + (cx * n[1] + cy * b[1]),
-                    p1[2] + (cx * n[2] + cy * b[2]),
-                ];
-                out.vertex(
-                    vertex,
-                    normalize(sub(vertex, p1)),
-                    i as f64 / ts as f64,
-                    j as f64 / rs as f64,
-                );
+                let vertex =
+                    [p1[0] + (cx * n[0] + cy * b[0]), p1[1] + (cx * n[1] + cy * b[1]), p1[2] + (cx * n[2] + cy * b[2])];
+                out.vertex(vertex, normalize(sub(vertex, p1)), i as f64 / ts as f64, j as f64 / rs as f64);
             }
         }
 
@@ -98,21 +86,8 @@ mod tests {
     #[test]
     fn other_knots() {
         let cases = [
-            TorusKnotGeometry {
-                tubular_segments: 16,
-                radial_segments: 4,
-                p: 3.0,
-                q: 4.0,
-                ..Default::default()
-            },
-            TorusKnotGeometry {
-                radius: 2.0,
-                tube: 0.3,
-                tubular_segments: 100,
-                radial_segments: 6,
-                p: 2.0,
-                q: 5.0,
-            },
+            TorusKnotGeometry { tubular_segments: 16, radial_segments: 4, p: 3.0, q: 4.0, ..Default::default() },
+            TorusKnotGeometry { radius: 2.0, tube: 0.3, tubular_segments: 100, radial_segments: 6, p: 2.0, q: 5.0 },
         ];
         for (n, k) in cases.iter().enumerate() {
             assert_well_formed(&k.build(), k.counts(), &format!("knot {n}"));

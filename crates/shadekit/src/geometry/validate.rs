@@ -17,22 +17,11 @@ pub enum MeshError {
     #[error("the mesh has no triangles")]
     Empty,
     #[error("index {position} is {index}, but there are only {vertex_count} vertices")]
-    IndexOutOfRange {
-        position: usize,
-        index: u32,
-        vertex_count: usize,
-    },
+    IndexOutOfRange { position: usize, index: u32, vertex_count: usize },
     #[error("{attribute} has {len} entries for {vertex_count} vertices")]
-    AttributeLength {
-        attribute: &'static str,
-        len: usize,
-        vertex_count: usize,
-    },
+    AttributeLength { attribute: &'static str, len: usize, vertex_count: usize },
     #[error("{attribute} of vertex {vertex} is not finite")]
-    NonFinite {
-        attribute: &'static str,
-        vertex: usize,
-    },
+    NonFinite { attribute: &'static str, vertex: usize },
 }
 
 impl Mesh {
@@ -47,9 +36,7 @@ impl Mesh {
     /// [`normalize_normals`]: Mesh::normalize_normals
     pub fn validate(&self) -> Result<(), MeshError> {
         if self.triangle_count() * 3 != self.indices.len() {
-            return Err(MeshError::IndexCountNotMultipleOf3 {
-                count: self.indices.len(),
-            });
+            return Err(MeshError::IndexCountNotMultipleOf3 { count: self.indices.len() });
         }
         if self.indices.is_empty() {
             return Err(MeshError::Empty);
@@ -62,33 +49,17 @@ impl Mesh {
         ];
         for (attribute, len) in lengths {
             if let Some(len) = len.filter(|&len| len != vertex_count) {
-                return Err(MeshError::AttributeLength {
-                    attribute,
-                    len,
-                    vertex_count,
-                });
+                return Err(MeshError::AttributeLength { attribute, len, vertex_count });
             }
         }
-        if let Some((position, &index)) = self
-            .indices
-            .iter()
-            .enumerate()
-            .find(|(_, &i)| i as usize >= vertex_count)
-        {
-            return Err(MeshError::IndexOutOfRange {
-                position,
-                index,
-                vertex_count,
-            });
+        if let Some((position, &index)) = self.indices.iter().enumerate().find(|(_, &i)| i as usize >= vertex_count) {
+            return Err(MeshError::IndexOutOfRange { position, index, vertex_count });
         }
         let non_finite = |attribute: &'static str, vertex: Option<usize>| match vertex {
             Some(vertex) => Err(MeshError::NonFinite { attribute, vertex }),
             None => Ok(()),
         };
-        non_finite(
-            "positions",
-            self.positions.iter().position(|p| !p.is_finite()),
-        )?;
+        non_finite("positions", self.positions.iter().position(|p| !p.is_finite()))?;
         if let Some(normals) = &self.normals {
             non_finite("normals", normals.iter().position(|n| !n.is_finite()))?;
         }
@@ -140,10 +111,7 @@ mod tests {
     fn each_error() {
         let mut m = triangle();
         m.indices.push(0);
-        assert_eq!(
-            m.validate(),
-            Err(MeshError::IndexCountNotMultipleOf3 { count: 4 })
-        );
+        assert_eq!(m.validate(), Err(MeshError::IndexCountNotMultipleOf3 { count: 4 }));
 
         let mut m = triangle();
         m.indices.clear();
@@ -152,78 +120,38 @@ mod tests {
         let mut m = triangle();
         m.indices.extend_from_slice(&[2, 1, 3]);
         let e = m.validate().unwrap_err();
-        assert_eq!(
-            e,
-            MeshError::IndexOutOfRange {
-                position: 5,
-                index: 3,
-                vertex_count: 3
-            }
-        );
+        assert_eq!(e, MeshError::IndexOutOfRange { position: 5, index: 3, vertex_count: 3 });
         assert_eq!(e.to_string(), "index 5 is 3, but there are only 3 vertices");
 
         let mut m = triangle();
         m.uvs.as_mut().unwrap().pop();
-        assert_eq!(
-            m.validate(),
-            Err(MeshError::AttributeLength {
-                attribute: "uvs",
-                len: 2,
-                vertex_count: 3
-            })
-        );
+        assert_eq!(m.validate(), Err(MeshError::AttributeLength { attribute: "uvs", len: 2, vertex_count: 3 }));
 
         let mut m = triangle();
         m.colors.as_mut().unwrap().push(Vec3::ONE);
-        assert_eq!(
-            m.validate(),
-            Err(MeshError::AttributeLength {
-                attribute: "colors",
-                len: 4,
-                vertex_count: 3
-            })
-        );
+        assert_eq!(m.validate(), Err(MeshError::AttributeLength { attribute: "colors", len: 4, vertex_count: 3 }));
 
         let mut m = triangle();
         m.positions[1].y = f32::INFINITY;
-        assert_eq!(
-            m.validate(),
-            Err(MeshError::NonFinite {
-                attribute: "positions",
-                vertex: 1
-            })
-        );
+        assert_eq!(m.validate(), Err(MeshError::NonFinite { attribute: "positions", vertex: 1 }));
 
         let mut m = triangle();
         m.normals.as_mut().unwrap()[2].x = f32::NAN;
         let e = m.validate().unwrap_err();
-        assert_eq!(
-            e,
-            MeshError::NonFinite {
-                attribute: "normals",
-                vertex: 2
-            }
-        );
+        assert_eq!(e, MeshError::NonFinite { attribute: "normals", vertex: 2 });
         assert_eq!(e.to_string(), "normals of vertex 2 is not finite");
     }
 
     #[test]
     fn normalize_normals_keeps_zero() {
         let mut m = triangle();
-        m.normals = Some(vec![
-            Vec3::new(0.0, 3.0, 4.0),
-            Vec3::ZERO,
-            Vec3::new(0.0, 0.0, -2.0),
-        ]);
+        m.normals = Some(vec![Vec3::new(0.0, 3.0, 4.0), Vec3::ZERO, Vec3::new(0.0, 0.0, -2.0)]);
         m.normalize_normals();
         let n = m.normals.as_ref().unwrap();
         assert_eq!(n[0], Vec3::new(0.0, 0.6, 0.8));
         assert_eq!(n[1], Vec3::ZERO);
         assert_eq!(n[2], -Vec3::Z);
-        let mut none = Mesh {
-            normals: None,
-            ..triangle()
-        };
+        let mut none = Mesh { normals: None, ..triangle() };
         none.normalize_normals();
         assert_eq!(none.normals, None);
     }

@@ -14,26 +14,14 @@ use std::path::{Path, PathBuf};
 pub enum LoadError {
     /// The file could not be read.
     #[error("{}: cannot read: {source}", file.display())]
-    Io {
-        file: PathBuf,
-        source: std::io::Error,
-    },
+    Io { file: PathBuf, source: std::io::Error },
     /// The text is not valid JSON (line and column are 1-based, as serde_json gives them).
     #[error("{}:{line}:{column}: {message}", file.display())]
-    Syntax {
-        file: PathBuf,
-        line: usize,
-        column: usize,
-        message: String,
-    },
+    Syntax { file: PathBuf, line: usize, column: usize, message: String },
     /// The JSON parses but a value is invalid or unsupported; `pointer` is an RFC 6901 JSON
     /// pointer (`""` for the whole document).
     #[error("{}: {}: {message}", file.display(), Place(pointer))]
-    Invalid {
-        file: PathBuf,
-        pointer: String,
-        message: String,
-    },
+    Invalid { file: PathBuf, pointer: String, message: String },
     /// A problem with the file as a whole: too large, not a supported format.
     #[error("{}: {message}", file.display())]
     File { file: PathBuf, message: String },
@@ -98,19 +86,11 @@ impl LoadError {
         let mut message = full.strip_suffix(&suffix).unwrap_or(&full).to_string();
         if message == "number out of range" {
             message.push_str(" (numbers must be finite and fit a 64-bit float)");
-        } else if (message == "expected value" || message == "invalid number")
-            && non_json_number_at(text, line, column)
+        } else if (message == "expected value" || message == "invalid number") && non_json_number_at(text, line, column)
         {
-            message =
-                "expected value (NaN and Infinity are not JSON numbers; numbers must be finite)"
-                    .into();
+            message = "expected value (NaN and Infinity are not JSON numbers; numbers must be finite)".into();
         }
-        LoadError::Syntax {
-            file: file.to_path_buf(),
-            line,
-            column,
-            message,
-        }
+        LoadError::Syntax { file: file.to_path_buf(), line, column, message }
     }
 }
 
@@ -124,11 +104,8 @@ fn non_json_number_at(text: &str, line: usize, column: usize) -> bool {
     while !row.is_char_boundary(end) {
         end -= 1;
     }
-    let start = row[..end]
-        .rfind(|c: char| c.is_whitespace() || matches!(c, ':' | ',' | '[' | '{'))
-        .map_or(0, |i| i + 1);
+    let start =
+        row[..end].rfind(|c: char| c.is_whitespace() || matches!(c, ':' | ',' | '[' | '{')).map_or(0, |i| i + 1);
     let token = row[start..].trim_start_matches(['-', '+']);
-    ["NaN", "nan", "Infinity", "infinity", "inf"]
-        .iter()
-        .any(|w| token.starts_with(w))
+    ["NaN", "nan", "Infinity", "infinity", "inf"].iter().any(|w| token.starts_with(w))
 }

@@ -49,9 +49,7 @@ impl Limits {
     /// Checks an output image size (the scene's `size`, the CLI's `--size`).
     pub fn check_image_size(&self, width: u64, height: u64) -> Result<(), String> {
         if width == 0 || height == 0 {
-            return Err(format!(
-                "image size {width}x{height}: width and height must be at least 1 pixel"
-            ));
+            return Err(format!("image size {width}x{height}: width and height must be at least 1 pixel"));
         }
         if width > self.max_image_side || height > self.max_image_side {
             return Err(format!(
@@ -84,10 +82,7 @@ impl Limits {
     /// Checks an input file's size.
     pub fn check_input_bytes(&self, bytes: u64) -> Result<(), String> {
         if bytes > self.max_input_bytes {
-            return Err(format!(
-                "the file is {bytes} bytes, over the input limit of {} bytes",
-                self.max_input_bytes
-            ));
+            return Err(format!("the file is {bytes} bytes, over the input limit of {} bytes", self.max_input_bytes));
         }
         Ok(())
     }
@@ -105,10 +100,7 @@ mod tests {
         assert!(l.check_image_size(16384, 1).is_ok());
         assert!(l.check_image_size(0, 600).is_err());
         assert!(l.check_image_size(16385, 1).unwrap_err().contains("a side"));
-        assert!(l
-            .check_image_size(16384, 16384)
-            .unwrap_err()
-            .contains("pixels"));
+        assert!(l.check_image_size(16384, 16384).unwrap_err().contains("pixels"));
         assert!(l.check_image_size(u64::MAX, u64::MAX).is_err());
     }
 

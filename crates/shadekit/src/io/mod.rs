@@ -48,20 +48,15 @@ pub fn load(path: &Path, limits: &Limits) -> Result<Scene, LoadError> {
             },
         })?,
     };
-    let unsupported = |what: &str| LoadError::File {
-        file: path.to_path_buf(),
-        message: format!("{what} are not supported yet"),
-    };
+    let unsupported =
+        |what: &str| LoadError::File { file: path.to_path_buf(), message: format!("{what} are not supported yet") };
     match format {
         Format::Gltf | Format::Glb => Err(unsupported("glTF files")),
         Format::Obj => Err(unsupported("OBJ files")),
         Format::Json => {
             let text = String::from_utf8(bytes).map_err(|e| LoadError::File {
                 file: path.to_path_buf(),
-                message: format!(
-                    "not valid UTF-8 text (byte {})",
-                    e.utf8_error().valid_up_to()
-                ),
+                message: format!("not valid UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
             })?;
             let value = parse_json(&text, path)?;
             if is_three_js_object(&value) {
@@ -77,10 +72,7 @@ pub fn load(path: &Path, limits: &Limits) -> Result<Scene, LoadError> {
 pub fn parse_native(text: &str, file: &Path, limits: &Limits) -> Result<Scene, LoadError> {
     limits
         .check_input_bytes(text.len() as u64)
-        .map_err(|message| LoadError::File {
-            file: file.to_path_buf(),
-            message,
-        })?;
+        .map_err(|message| LoadError::File { file: file.to_path_buf(), message })?;
     let value = parse_json(text, file)?;
     native_from_value(&value, file, limits)
 }
@@ -101,16 +93,11 @@ fn parse_json(text: &str, file: &Path) -> Result<Value, LoadError> {
 
 /// three.js's `Object3D.toJSON()` output: `metadata.type == "Object"`.
 fn is_three_js_object(value: &Value) -> bool {
-    value
-        .get("metadata")
-        .and_then(|m| m.get("type"))
-        .and_then(Value::as_str)
-        == Some("Object")
+    value.get("metadata").and_then(|m| m.get("type")).and_then(Value::as_str) == Some("Object")
 }
 
 fn extension(path: &Path) -> Option<String> {
-    path.extension()
-        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+    path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase())
 }
 
 /// The format from the first bytes: GLB's magic, or JSON's opening brace.
@@ -127,23 +114,13 @@ fn sniff(bytes: &[u8]) -> Option<Format> {
 
 /// Reads a whole file, refusing it (before and while reading) when it passes the input limit.
 fn read_limited(path: &Path, limits: &Limits) -> Result<Vec<u8>, LoadError> {
-    let io_err = |source| LoadError::Io {
-        file: path.to_path_buf(),
-        source,
-    };
-    let too_large = |message| LoadError::File {
-        file: path.to_path_buf(),
-        message,
-    };
+    let io_err = |source| LoadError::Io { file: path.to_path_buf(), source };
+    let too_large = |message| LoadError::File { file: path.to_path_buf(), message };
     let file = std::fs::File::open(path).map_err(io_err)?;
     let len = file.metadata().map_err(io_err)?.len();
     limits.check_input_bytes(len).map_err(too_large)?;
     let mut bytes = Vec::with_capacity(len as usize);
-    file.take(limits.max_input_bytes.saturating_add(1))
-        .read_to_end(&mut bytes)
-        .map_err(io_err)?;
-    limits
-        .check_input_bytes(bytes.len() as u64)
-        .map_err(too_large)?;
+    file.take(limits.max_input_bytes.saturating_add(1)).read_to_end(&mut bytes).map_err(io_err)?;
+    limits.check_input_bytes(bytes.len() as u64).map_err(too_large)?;
     Ok(bytes)
 }

@@ -20,7 +20,9 @@ pub fn resolve_in_scene_folder(scene_file: &Path, reference: &str) -> Result<Pat
         return Err("the path contains a NUL character".into());
     }
     if is_absolute_anywhere(reference) {
-        return Err(format!("path outside the scene's folder: \"{reference}\" is absolute (use a path relative to the scene file)"));
+        return Err(format!(
+            "path outside the scene's folder: \"{reference}\" is absolute (use a path relative to the scene file)"
+        ));
     }
     let mut parts: Vec<&str> = Vec::new();
     for part in reference.split(['/', '\\']) {
@@ -28,18 +30,14 @@ pub fn resolve_in_scene_folder(scene_file: &Path, reference: &str) -> Result<Pat
             "" | "." => {}
             ".." => {
                 if parts.pop().is_none() {
-                    return Err(format!(
-                        "path outside the scene's folder: \"{reference}\" leaves it"
-                    ));
+                    return Err(format!("path outside the scene's folder: \"{reference}\" leaves it"));
                 }
             }
             name => parts.push(name),
         }
     }
     if parts.is_empty() {
-        return Err(format!(
-            "\"{reference}\" names the scene's folder, not a file"
-        ));
+        return Err(format!("\"{reference}\" names the scene's folder, not a file"));
     }
     let mut out = match scene_file.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => dir.to_path_buf(),
@@ -53,10 +51,7 @@ pub fn resolve_in_scene_folder(scene_file: &Path, reference: &str) -> Result<Pat
 fn is_absolute_anywhere(reference: &str) -> bool {
     let bytes = reference.as_bytes();
     let drive = bytes.len() >= 2 && bytes[0].is_ascii_alphabetic() && bytes[1] == b':';
-    drive
-        || reference.starts_with('/')
-        || reference.starts_with('\\')
-        || Path::new(reference).has_root()
+    drive || reference.starts_with('/') || reference.starts_with('\\') || Path::new(reference).has_root()
 }
 
 #[cfg(test)]
@@ -66,32 +61,15 @@ mod tests {
     #[test]
     fn relative_paths_resolve_beside_the_scene() {
         let scene = Path::new("scenes/a.json");
-        assert_eq!(
-            resolve_in_scene_folder(scene, "models/bunny.obj").unwrap(),
-            Path::new("scenes/models/bunny.obj")
-        );
-        assert_eq!(
-            resolve_in_scene_folder(scene, "./x/../y.obj").unwrap(),
-            Path::new("scenes/y.obj")
-        );
-        assert_eq!(
-            resolve_in_scene_folder(Path::new("a.json"), "y.obj").unwrap(),
-            Path::new("./y.obj")
-        );
+        assert_eq!(resolve_in_scene_folder(scene, "models/bunny.obj").unwrap(), Path::new("scenes/models/bunny.obj"));
+        assert_eq!(resolve_in_scene_folder(scene, "./x/../y.obj").unwrap(), Path::new("scenes/y.obj"));
+        assert_eq!(resolve_in_scene_folder(Path::new("a.json"), "y.obj").unwrap(), Path::new("./y.obj"));
     }
 
     #[test]
     fn escapes_are_refused() {
         let scene = Path::new("scenes/a.json");
-        for bad in [
-            "../x.obj",
-            "a/../../x.obj",
-            "/etc/passwd",
-            "\\\\server\\x",
-            "C:\\x.obj",
-            "c:x.obj",
-            "..\\x",
-        ] {
+        for bad in ["../x.obj", "a/../../x.obj", "/etc/passwd", "\\\\server\\x", "C:\\x.obj", "c:x.obj", "..\\x"] {
             let e = resolve_in_scene_folder(scene, bad).unwrap_err();
             assert!(e.contains("path outside the scene's folder"), "{bad}: {e}");
         }

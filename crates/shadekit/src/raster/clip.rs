@@ -28,12 +28,12 @@ pub struct Polygon {
 /// The six planes as signed distances `d(v) ≥ 0` inside.
 fn distance(plane: usize, v: Vec4) -> f32 {
     match plane {
-        0 => v.z + v.w,               // near
-        1 => v.w - v.z,               // far
-        2 => GUARD_BAND * v.w - v.x,  // right
-        3 => GUARD_BAND * v.w + v.x,  // left
-        4 => GUARD_BAND * v.w - v.y,  // top
-        _ => GUARD_BAND * v.w + v.y,  // bottom
+        0 => v.z + v.w,              // near
+        1 => v.w - v.z,              // far
+        2 => GUARD_BAND * v.w - v.x, // right
+        3 => GUARD_BAND * v.w + v.x, // left
+        4 => GUARD_BAND * v.w - v.y, // top
+        _ => GUARD_BAND * v.w + v.y, // bottom
     }
 }
 
@@ -52,14 +52,22 @@ pub enum Clipped {
 }
 
 /// Also rejects triangles entirely outside the x/y view volume (|x| > w on one side), which
-/// cannot cover a pixel.
+/// cannot cover a pixel, and triangles with a non-finite coordinate (a transform that
+/// overflowed f32), which have no meaningful coverage.
 pub fn clip_triangle(v: [Vec4; 3]) -> Clipped {
+    if !v.iter().all(|p| p.is_finite()) {
+        return Clipped::Rejected;
+    }
     let codes = [outcode(v[0]), outcode(v[1]), outcode(v[2])];
     if codes[0] & codes[1] & codes[2] != 0 {
         return Clipped::Rejected;
     }
     let outside_view = |f: fn(Vec4) -> bool| v.iter().all(|p| f(*p));
-    if outside_view(|p| p.x > p.w) || outside_view(|p| p.x < -p.w) || outside_view(|p| p.y > p.w) || outside_view(|p| p.y < -p.w) {
+    if outside_view(|p| p.x > p.w)
+        || outside_view(|p| p.x < -p.w)
+        || outside_view(|p| p.y > p.w)
+        || outside_view(|p| p.y < -p.w)
+    {
         return Clipped::Rejected;
     }
     let any = codes[0] | codes[1] | codes[2];
@@ -122,6 +130,16 @@ mod tests {
         assert!(matches!(clip_triangle(inside), Clipped::Inside));
         let behind = [Vec4::new(0.0, 0.0, 2.0, -1.0), Vec4::new(0.5, 0.0, 2.0, -1.0), Vec4::new(0.0, 0.5, 2.0, -1.0)];
         assert!(matches!(clip_triangle(behind), Clipped::Rejected));
+    }
+
+    #[test]
+    fn non_finite_vertices_are_rejected() {
+        let ok = [Vec4::new(0.0, 0.0, 0.0, 1.0), Vec4::new(0.5, 0.0, 0.0, 1.0), Vec4::new(0.0, 0.5, 0.0, 1.0)];
+        for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+            let mut v = ok;
+            v[1].x = bad;
+            assert!(matches!(clip_triangle(v), Clipped::Rejected), "{bad}");
+        }
     }
 
     #[test]

@@ -73,7 +73,11 @@ impl RasterTriangle {
         let cx = px as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
         let cy = py as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
         let inv_area = 1.0 / self.area as f64;
-        let l = [self.edge(0, cx, cy) as f64 * inv_area, self.edge(1, cx, cy) as f64 * inv_area, self.edge(2, cx, cy) as f64 * inv_area];
+        let l = [
+            self.edge(0, cx, cy) as f64 * inv_area,
+            self.edge(1, cx, cy) as f64 * inv_area,
+            self.edge(2, cx, cy) as f64 * inv_area,
+        ];
         let pw = [l[0] * self.inv_w[0] as f64, l[1] * self.inv_w[1] as f64, l[2] * self.inv_w[2] as f64];
         let inv_sum = 1.0 / (pw[0] + pw[1] + pw[2]);
         let mu = [(pw[0] * inv_sum) as f32, (pw[1] * inv_sum) as f32, (pw[2] * inv_sum) as f32];
@@ -84,7 +88,8 @@ impl RasterTriangle {
     /// Window depth at a pixel from its screen-space barycentrics (depth is affine on screen).
     #[inline]
     pub fn depth(&self, e: [i64; 3]) -> f32 {
-        ((e[0] as f64 * self.z[0] as f64 + e[1] as f64 * self.z[1] as f64 + e[2] as f64 * self.z[2] as f64) / self.area as f64) as f32
+        ((e[0] as f64 * self.z[0] as f64 + e[1] as f64 * self.z[1] as f64 + e[2] as f64 * self.z[2] as f64)
+            / self.area as f64) as f32
     }
 }
 
@@ -122,7 +127,15 @@ impl Viewport {
 
 /// Sets up one triangle given in clip space, appending 0 or more raster triangles to `out`.
 /// `mirrored` flips which winding counts as front (a world matrix with negative determinant).
-pub fn setup_triangle(clip: [Vec4; 3], viewport: &Viewport, cull: Cull, mirrored: bool, draw: u32, triangle: u32, out: &mut Vec<RasterTriangle>) {
+pub fn setup_triangle(
+    clip: [Vec4; 3],
+    viewport: &Viewport,
+    cull: Cull,
+    mirrored: bool,
+    draw: u32,
+    triangle: u32,
+    out: &mut Vec<RasterTriangle>,
+) {
     let originals = [
         ClipVertex { position: clip[0], bary: Vec3::X },
         ClipVertex { position: clip[1], bary: Vec3::Y },
@@ -235,7 +248,8 @@ mod tests {
     #[test]
     fn bounds_cover_only_pixel_centres_inside_the_box() {
         let vp = Viewport { width: 16, height: 16 };
-        let s = |p: f32| ScreenVertex { x: (p * 256.0) as i32, y: (p * 256.0) as i32, z: 0.0, inv_w: 1.0, bary: Vec3::X };
+        let s =
+            |p: f32| ScreenVertex { x: (p * 256.0) as i32, y: (p * 256.0) as i32, z: 0.0, inv_w: 1.0, bary: Vec3::X };
         // From 0.5 (a centre) to 2.4: centres 0.5, 1.5 qualify → pixels 0..=1.
         assert_eq!(pixel_bounds(&[s(0.5), s(2.4), s(1.0)], &vp), Some([0, 0, 1, 1]));
         assert_eq!(pixel_bounds(&[s(0.6), s(1.4), s(1.0)], &vp), None);

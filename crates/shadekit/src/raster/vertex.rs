@@ -19,7 +19,13 @@ pub struct VertexOutput {
 
 const CHUNK: usize = 4096;
 
-pub fn transform(positions: &[Vec3], normals: Option<&[Vec3]>, model_view: &Mat4, projection: &Mat4, normal_matrix: &Mat3) -> VertexOutput {
+pub fn transform(
+    positions: &[Vec3],
+    normals: Option<&[Vec3]>,
+    model_view: &Mat4,
+    projection: &Mat4,
+    normal_matrix: &Mat3,
+) -> VertexOutput {
     let mut view_position = vec![Vec3::ZERO; positions.len()];
     let mut clip = vec![Vec4::ZERO; positions.len()];
     view_position.par_chunks_mut(CHUNK).zip(clip.par_chunks_mut(CHUNK)).enumerate().for_each(|(chunk, (vp, cp))| {

@@ -56,7 +56,13 @@ impl Prepared<'_> {
     }
 
     fn vertex_stage(&self, draw: &Draw) -> DrawVertices {
-        let out = transform(&draw.mesh.positions, draw.mesh.normals.as_deref(), &draw.model_view, &self.projection, &draw.normal_matrix);
+        let out = transform(
+            &draw.mesh.positions,
+            draw.mesh.normals.as_deref(),
+            &draw.model_view,
+            &self.projection,
+            &draw.normal_matrix,
+        );
         let color = self.materials[draw.material].color;
         let base_color = draw.vertex_colors.then(|| match &draw.mesh.colors {
             Some(cs) => cs.iter().map(|c| color * *c).collect(),
@@ -101,7 +107,12 @@ impl Prepared<'_> {
         let mut face = FaceData { normal, components: Components::ZERO };
         if self.model == LightingModel::Textbook && draw.mode == Mode::Flat {
             let base = idx.iter().map(|&i| self.base_color(draw, verts, i)).sum::<Vec3>() / 3.0;
-            let point = SurfacePoint { position: centroid, normal, view: view_vector(self.orthographic, centroid), base_color: base };
+            let point = SurfacePoint {
+                position: centroid,
+                normal,
+                view: view_vector(self.orthographic, centroid),
+                base_color: base,
+            };
             face.components = shade(self.model, &self.materials[draw.material], &self.lights, &point);
         }
         face
@@ -129,8 +140,13 @@ impl Prepared<'_> {
 
     pub fn geometry_pass(&self) -> GeometryPass {
         let vertices: Vec<DrawVertices> = self.draws.par_iter().map(|d| self.vertex_stage(d)).collect();
-        let per_draw: Vec<(Vec<RasterTriangle>, Vec<FaceData>)> =
-            self.draws.par_iter().zip(vertices.par_iter()).enumerate().map(|(i, (d, v))| self.setup_draw(i, d, v)).collect();
+        let per_draw: Vec<(Vec<RasterTriangle>, Vec<FaceData>)> = self
+            .draws
+            .par_iter()
+            .zip(vertices.par_iter())
+            .enumerate()
+            .map(|(i, (d, v))| self.setup_draw(i, d, v))
+            .collect();
         let total = per_draw.iter().map(|(t, _)| t.len()).sum();
         let mut triangles = Vec::with_capacity(total);
         let mut faces = Vec::with_capacity(total);

@@ -35,7 +35,9 @@ pub struct RenderOptions {
 
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
-    #[error("image size {width}x{height} is out of range (1 to {MAX_IMAGE_SIDE} a side, at most {MAX_IMAGE_PIXELS} pixels)")]
+    #[error(
+        "image size {width}x{height} is out of range (1 to {MAX_IMAGE_SIDE} a side, at most {MAX_IMAGE_PIXELS} pixels)"
+    )]
     ImageSize { width: u32, height: u32 },
     #[error("{0}")]
     Unsupported(String),
@@ -129,7 +131,10 @@ impl<'s> Renderer<'s> {
         let mut out = TileOutput {
             rect,
             color: Vec::with_capacity(n * 3),
-            aovs: aovs.iter().map(|a| if *a == Aov::Depth { Pixels::Gray16(vec![0; n]) } else { Pixels::Rgb8(vec![0; n * 3]) }).collect(),
+            aovs: aovs
+                .iter()
+                .map(|a| if *a == Aov::Depth { Pixels::Gray16(vec![0; n]) } else { Pixels::Rgb8(vec![0; n * 3]) })
+                .collect(),
             floats: if self.options.float_layers { vec![vec![0.0; n * 3]; FLOAT_LAYERS.len()] } else { Vec::new() },
             depth: if self.options.float_layers { vec![0.0; n] } else { Vec::new() },
             non_finite: Vec::new(),
@@ -192,7 +197,9 @@ impl<'s> Renderer<'s> {
             .options
             .aovs
             .iter()
-            .map(|a| (*a, if *a == Aov::Depth { Pixels::Gray16(vec![0; w * h]) } else { Pixels::Rgb8(vec![0; w * h * 3]) }))
+            .map(|a| {
+                (*a, if *a == Aov::Depth { Pixels::Gray16(vec![0; w * h]) } else { Pixels::Rgb8(vec![0; w * h * 3]) })
+            })
             .collect();
         let layers = if self.options.float_layers { FLOAT_LAYERS.len() } else { 0 };
         let mut floats: Vec<Vec<f32>> = vec![vec![0.0; w * h * 3]; layers];
@@ -207,7 +214,9 @@ impl<'s> Renderer<'s> {
                 color[dst * 3..(dst + tw) * 3].copy_from_slice(&t.color[src * 3..(src + tw) * 3]);
                 for ((_, full), part) in aovs.iter_mut().zip(&t.aovs) {
                     match (full, part) {
-                        (Pixels::Rgb8(f), Pixels::Rgb8(p)) => f[dst * 3..(dst + tw) * 3].copy_from_slice(&p[src * 3..(src + tw) * 3]),
+                        (Pixels::Rgb8(f), Pixels::Rgb8(p)) => {
+                            f[dst * 3..(dst + tw) * 3].copy_from_slice(&p[src * 3..(src + tw) * 3])
+                        }
                         (Pixels::Gray16(f), Pixels::Gray16(p)) => f[dst..dst + tw].copy_from_slice(&p[src..src + tw]),
                         _ => unreachable!("tile and frame AOV kinds match"),
                     }
@@ -227,8 +236,11 @@ impl<'s> Renderer<'s> {
             }
         }
         report.non_finite_examples.sort_by_key(|&(x, y)| (y, x));
-        let mut float_layers: Vec<FloatLayer> =
-            FLOAT_LAYERS.iter().zip(floats).map(|((name, channels), data)| FloatLayer { name, channels, data }).collect();
+        let mut float_layers: Vec<FloatLayer> = FLOAT_LAYERS
+            .iter()
+            .zip(floats)
+            .map(|((name, channels), data)| FloatLayer { name, channels, data })
+            .collect();
         if !depth.is_empty() {
             float_layers.push(FloatLayer { name: "depth", channels: &["Z"], data: depth });
         }

@@ -39,11 +39,18 @@ impl Prepared<'_> {
         };
         let material = &self.materials[draw.material];
         let lit = |normal: Vec3| {
-            let point = SurfacePoint { position, normal, view: view_vector(self.orthographic, position), base_color: base_color() };
+            let point = SurfacePoint {
+                position,
+                normal,
+                view: view_vector(self.orthographic, position),
+                base_color: base_color(),
+            };
             (shade(self.model, material, &self.lights, &point), normal)
         };
         let (components, normal) = match draw.mode {
-            Mode::Unlit => (Components { emissive: base_color(), ..Components::ZERO }, smooth_normal().unwrap_or(face.normal)),
+            Mode::Unlit => {
+                (Components { emissive: base_color(), ..Components::ZERO }, smooth_normal().unwrap_or(face.normal))
+            }
             Mode::Flat if self.model == LightingModel::Textbook => (face.components, face.normal),
             Mode::Flat => lit(face.normal),
             Mode::Gouraud => {

@@ -62,17 +62,23 @@ pub struct Prepared<'s> {
     pub draws: Vec<Draw<'s>>,
 }
 
-
 pub fn prepare<'s>(scene: &'s Scene, size: [u32; 2]) -> Result<Prepared<'s>, RenderError> {
     let [width, height] = size;
-    if width == 0 || height == 0 || width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE || width as u64 * height as u64 > MAX_IMAGE_PIXELS {
+    if width == 0
+        || height == 0
+        || width > MAX_IMAGE_SIDE
+        || height > MAX_IMAGE_SIDE
+        || width as u64 * height as u64 > MAX_IMAGE_PIXELS
+    {
         return Err(RenderError::ImageSize { width, height });
     }
     if !tonemap::is_supported(scene.tone_mapping) {
         return Err(RenderError::Unsupported(format!("tone mapping {:?} is not supported yet", scene.tone_mapping)));
     }
     if scene.model == LightingModel::Textbook && scene.tone_mapping != ToneMapping::None {
-        return Err(RenderError::Unsupported("tone mapping belongs to the threejs model; the textbook model has none".into()));
+        return Err(RenderError::Unsupported(
+            "tone mapping belongs to the threejs model; the textbook model has none".into(),
+        ));
     }
     for m in &scene.materials {
         if m.kind == MaterialKind::Standard {
@@ -83,7 +89,8 @@ pub fn prepare<'s>(scene: &'s Scene, size: [u32; 2]) -> Result<Prepared<'s>, Ren
     let camera = scene.camera.unwrap_or_else(|| auto_camera(scene, aspect));
     let view = camera.view_matrix();
     let (near, far) = camera.near_far();
-    let materials: Vec<SurfaceMaterial> = scene.materials.iter().map(|m| SurfaceMaterial::new(m, scene.model)).collect();
+    let materials: Vec<SurfaceMaterial> =
+        scene.materials.iter().map(|m| SurfaceMaterial::new(m, scene.model)).collect();
     let mut draws = Vec::new();
     let mut problem = None;
     scene.visit(|node, world| {
@@ -96,7 +103,8 @@ pub fn prepare<'s>(scene: &'s Scene, size: [u32; 2]) -> Result<Prepared<'s>, Ren
         if material.transparent && material.opacity < 1.0 {
             // The transparent pass (DESIGN.md §3, step 8) is not built yet: refuse rather than
             // draw it opaque.
-            problem.get_or_insert(format!("object {}: transparent materials (opacity < 1) are not supported yet", name()));
+            problem
+                .get_or_insert(format!("object {}: transparent materials (opacity < 1) are not supported yet", name()));
             return;
         }
         let mv = view * *world;

@@ -14,7 +14,15 @@ pub enum Projection {
         aspect: Option<f64>,
         zoom: f64,
     },
-    Orthographic { left: f64, right: f64, top: f64, bottom: f64, near: f64, far: f64, zoom: f64 },
+    Orthographic {
+        left: f64,
+        right: f64,
+        top: f64,
+        bottom: f64,
+        near: f64,
+        far: f64,
+        zoom: f64,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

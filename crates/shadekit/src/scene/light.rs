@@ -15,8 +15,14 @@ pub struct Light {
 pub enum LightKind {
     Ambient,
     /// Sky colour is [`Light::color`]; only the direction of `position` from the origin matters.
-    Hemisphere { ground: Rgb, position: DVec3 },
-    Directional { position: DVec3, target: DVec3 },
+    Hemisphere {
+        ground: Rgb,
+        position: DVec3,
+    },
+    Directional {
+        position: DVec3,
+        target: DVec3,
+    },
     Point {
         position: DVec3,
         /// threejs model: range window, 0 = infinite.

@@ -30,7 +30,8 @@ pub struct Components {
 }
 
 impl Components {
-    pub const ZERO: Components = Components { ambient: Vec3::ZERO, diffuse: Vec3::ZERO, specular: Vec3::ZERO, emissive: Vec3::ZERO };
+    pub const ZERO: Components =
+        Components { ambient: Vec3::ZERO, diffuse: Vec3::ZERO, specular: Vec3::ZERO, emissive: Vec3::ZERO };
 
     /// `ambient + diffuse + specular + emitted`, in this order (three.js's summation order).
     pub fn sum(&self) -> Vec3 {

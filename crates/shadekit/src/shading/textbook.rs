@@ -85,7 +85,8 @@ mod tests {
     fn diffuse_is_cosine_weighted_and_specular_follows_the_reflection() {
         let m = phong(Vec3::new(0.5, 0.25, 1.0), Vec3::ONE, 10.0);
         let l = Vec3::new(0.0, 0.6, 0.8);
-        let lights = LightSet { directionals: vec![DirectionalLight { color: Vec3::ONE, direction: l }], ..Default::default() };
+        let lights =
+            LightSet { directionals: vec![DirectionalLight { color: Vec3::ONE, direction: l }], ..Default::default() };
         let c = shade(&m, &lights, &facing(Vec3::Z));
         assert!((c.diffuse - Vec3::new(0.5, 0.25, 1.0) * 0.8).length() < 1e-6);
         // R = 2(N·L)N − L = (0, −0.6, 0.8); R·V = 0.8.
@@ -96,11 +97,17 @@ mod tests {
     #[test]
     fn light_behind_the_surface_gives_nothing_even_with_shininess_zero() {
         let m = phong(Vec3::ONE, Vec3::ONE, 0.0);
-        let lights = LightSet { directionals: vec![DirectionalLight { color: Vec3::ONE, direction: -Vec3::Z }], ..Default::default() };
+        let lights = LightSet {
+            directionals: vec![DirectionalLight { color: Vec3::ONE, direction: -Vec3::Z }],
+            ..Default::default()
+        };
         let c = shade(&m, &lights, &facing(Vec3::Z));
         assert_eq!(c.diffuse + c.specular, Vec3::ZERO);
         // In front, 0^0 = 1: a constant highlight.
-        let lights = LightSet { directionals: vec![DirectionalLight { color: Vec3::ONE, direction: Vec3::X }], ..Default::default() };
+        let lights = LightSet {
+            directionals: vec![DirectionalLight { color: Vec3::ONE, direction: Vec3::X }],
+            ..Default::default()
+        };
         let c = shade(&m, &lights, &facing(Vec3::new(0.6, 0.0, 0.8)));
         assert!((c.specular - Vec3::ONE).length() < 1e-6);
     }
@@ -111,7 +118,11 @@ mod tests {
         m.ka = 0.5;
         let lights = LightSet {
             ambient: Vec3::splat(0.4),
-            points: vec![PointLight { color: Vec3::ONE, position: Vec3::new(0.0, 0.0, 2.0), falloff: Falloff::Polynomial([1.0, 0.0, 0.25]) }],
+            points: vec![PointLight {
+                color: Vec3::ONE,
+                position: Vec3::new(0.0, 0.0, 2.0),
+                falloff: Falloff::Polynomial([1.0, 0.0, 0.25]),
+            }],
             ..Default::default()
         };
         let mut p = facing(Vec3::Z);

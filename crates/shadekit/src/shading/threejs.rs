@@ -70,7 +70,12 @@ pub fn shade(m: &SurfaceMaterial, lights: &LightSet, p: &SurfacePoint) -> Compon
         let w = 0.5 * n.dot(h.direction) + 0.5;
         irradiance += h.ground.lerp(h.sky, w);
     }
-    Components { ambient: irradiance * brdf_lambert, diffuse: direct_diffuse, specular: direct_specular, emissive: m.emissive }
+    Components {
+        ambient: irradiance * brdf_lambert,
+        diffuse: direct_diffuse,
+        specular: direct_specular,
+        emissive: m.emissive,
+    }
 }
 
 #[cfg(test)]
@@ -90,8 +95,12 @@ mod tests {
             kd: 1.0,
             ks: 1.0,
         };
-        let lights = LightSet { directionals: vec![DirectionalLight { color: Vec3::ONE, direction: Vec3::Z }], ..Default::default() };
-        let p = SurfacePoint { position: Vec3::new(0.0, 0.0, -5.0), normal: Vec3::Z, view: Vec3::Z, base_color: Vec3::ONE };
+        let lights = LightSet {
+            directionals: vec![DirectionalLight { color: Vec3::ONE, direction: Vec3::Z }],
+            ..Default::default()
+        };
+        let p =
+            SurfacePoint { position: Vec3::new(0.0, 0.0, -5.0), normal: Vec3::Z, view: Vec3::Z, base_color: Vec3::ONE };
         shade(&m, &lights, &p)
     }
 

@@ -14,8 +14,8 @@
 use super::reader::{flat_f32, flat_u32, At, Obj, Res};
 use super::{deg_to_rad, Ctx};
 use crate::geometry::{
-    compute_vertex_normals, BoxGeometry, CylinderGeometry, IcosahedronGeometry, Mesh,
-    PlaneGeometry, SphereGeometry, TorusKnotGeometry,
+    compute_vertex_normals, BoxGeometry, CylinderGeometry, IcosahedronGeometry, Mesh, PlaneGeometry, SphereGeometry,
+    TorusKnotGeometry,
 };
 use crate::io::paths::resolve_in_scene_folder;
 use glam::{Vec2, Vec3};
@@ -45,8 +45,7 @@ pub(super) fn parse_geometry(at: &At, ctx: &mut Ctx) -> Res<Mesh> {
             params.build()
         }
     };
-    mesh.validate()
-        .map_err(|e| at.err(format!("invalid mesh: {e}")))?;
+    mesh.validate().map_err(|e| at.err(format!("invalid mesh: {e}")))?;
     Ok(mesh)
 }
 
@@ -112,9 +111,7 @@ fn segments(o: &Obj, key: &str, default: u32, min: u32) -> Res<u32> {
         Some(at) => {
             let n = at.segments()?;
             if n < min {
-                return Err(at.err(format!(
-                    "must be at least {min} (after rounding down), found {n}"
-                )));
+                return Err(at.err(format!("must be at least {min} (after rounding down), found {n}")));
             }
             Ok(n)
         }
@@ -123,9 +120,7 @@ fn segments(o: &Obj, key: &str, default: u32, min: u32) -> Res<u32> {
 
 /// An angle in degrees, returned in radians.
 fn angle(o: &Obj, key: &str, default_radians: f64) -> Res<f64> {
-    Ok(o.opt(key, At::f64)?
-        .map(deg_to_rad)
-        .unwrap_or(default_radians))
+    Ok(o.opt(key, At::f64)?.map(deg_to_rad).unwrap_or(default_radians))
 }
 
 fn primitive(kind: &str, o: &Obj) -> Res<Primitive> {
@@ -153,15 +148,7 @@ fn primitive(kind: &str, o: &Obj) -> Res<Primitive> {
             })
         }
         "BoxGeometry" => {
-            o.only(&[
-                "type",
-                "width",
-                "height",
-                "depth",
-                "widthSegments",
-                "heightSegments",
-                "depthSegments",
-            ])?;
+            o.only(&["type", "width", "height", "depth", "widthSegments", "heightSegments", "depthSegments"])?;
             let d = BoxGeometry::default();
             Primitive::Box(BoxGeometry {
                 width: o.f64_or("width", d.width)?,
@@ -207,15 +194,7 @@ fn primitive(kind: &str, o: &Obj) -> Res<Primitive> {
             })
         }
         "TorusKnotGeometry" => {
-            o.only(&[
-                "type",
-                "radius",
-                "tube",
-                "tubularSegments",
-                "radialSegments",
-                "p",
-                "q",
-            ])?;
+            o.only(&["type", "radius", "tube", "tubularSegments", "radialSegments", "p", "q"])?;
             let d = TorusKnotGeometry::default();
             let p = o.f64_or("p", d.p)?;
             if p == 0.0 {
@@ -256,15 +235,7 @@ fn model_file(o: &Obj, ctx: &Ctx) -> super::reader::Invalid {
     }
 }
 
-const BUFFER_KEYS: &[&str] = &[
-    "type",
-    "positions",
-    "normals",
-    "uvs",
-    "colors",
-    "indices",
-    "computeNormals",
-];
+const BUFFER_KEYS: &[&str] = &["type", "positions", "normals", "uvs", "colors", "indices", "computeNormals"];
 
 /// An inline mesh of flat number arrays.
 fn buffer_geometry(o: &Obj, ctx: &mut Ctx) -> Res<Mesh> {
@@ -275,9 +246,7 @@ fn buffer_geometry(o: &Obj, ctx: &mut Ctx) -> Res<Mesh> {
         return Err(positions_at.err("empty geometry: positions has no vertices"));
     }
     if position_count % 3 != 0 {
-        return Err(positions_at.err(format!(
-            "has {position_count} numbers, not a multiple of 3 (x, y, z per vertex)"
-        )));
+        return Err(positions_at.err(format!("has {position_count} numbers, not a multiple of 3 (x, y, z per vertex)")));
     }
     let vertex_count = position_count / 3;
     let index_count = match o.get("indices") {
@@ -287,9 +256,7 @@ fn buffer_geometry(o: &Obj, ctx: &mut Ctx) -> Res<Mesh> {
                 return Err(at.err("empty geometry: indices has no triangles"));
             }
             if n % 3 != 0 {
-                return Err(at.err(format!(
-                    "has {n} indices, not a multiple of 3 (one triangle per 3)"
-                )));
+                return Err(at.err(format!("has {n} indices, not a multiple of 3 (one triangle per 3)")));
             }
             n
         }
@@ -303,16 +270,9 @@ fn buffer_geometry(o: &Obj, ctx: &mut Ctx) -> Res<Mesh> {
         }
     };
     if vertex_count > u32::MAX as usize {
-        return Err(positions_at.err(format!(
-            "{vertex_count} vertices are more than a mesh can index"
-        )));
+        return Err(positions_at.err(format!("{vertex_count} vertices are more than a mesh can index")));
     }
-    reserve(
-        &positions_at,
-        ctx,
-        vertex_count as u64,
-        index_count as u64 / 3,
-    )?;
+    reserve(&positions_at, ctx, vertex_count as u64, index_count as u64 / 3)?;
 
     let positions = vec3s(&flat_f32(&positions_at)?);
     let normals = match o.get("normals") {
@@ -320,9 +280,7 @@ fn buffer_geometry(o: &Obj, ctx: &mut Ctx) -> Res<Mesh> {
             let flat = attribute(&at, vertex_count, 3, "normals")?;
             for (i, n) in flat.chunks_exact(3).enumerate() {
                 if n.iter().all(|&c| c == 0.0) {
-                    return Err(at
-                        .element(3 * i)
-                        .err(format!("the normal of vertex {i} is [0, 0, 0]")));
+                    return Err(at.element(3 * i).err(format!("the normal of vertex {i} is [0, 0, 0]")));
                 }
             }
             Some(vec3s(&flat))
@@ -330,12 +288,9 @@ fn buffer_geometry(o: &Obj, ctx: &mut Ctx) -> Res<Mesh> {
         None => None,
     };
     let uvs = match o.get("uvs") {
-        Some(at) => Some(
-            attribute(&at, vertex_count, 2, "uvs")?
-                .chunks_exact(2)
-                .map(|c| Vec2::new(c[0], c[1]))
-                .collect(),
-        ),
+        Some(at) => {
+            Some(attribute(&at, vertex_count, 2, "uvs")?.chunks_exact(2).map(|c| Vec2::new(c[0], c[1])).collect())
+        }
         None => None,
     };
     let colors = match o.get("colors") {
@@ -346,10 +301,9 @@ fn buffer_geometry(o: &Obj, ctx: &mut Ctx) -> Res<Mesh> {
         Some(at) => {
             let indices = flat_u32(&at)?;
             if let Some(k) = indices.iter().position(|&i| i as usize >= vertex_count) {
-                return Err(at.element(k).err(format!(
-                    "index {} is out of range (the geometry has {vertex_count} vertices)",
-                    indices[k]
-                )));
+                return Err(at
+                    .element(k)
+                    .err(format!("index {} is out of range (the geometry has {vertex_count} vertices)", indices[k])));
             }
             indices
         }
@@ -357,18 +311,9 @@ fn buffer_geometry(o: &Obj, ctx: &mut Ctx) -> Res<Mesh> {
     };
     let compute = o.bool_or("computeNormals", false)?;
     if compute && normals.is_some() {
-        return Err(o
-            .req("computeNormals")?
-            .err("computeNormals: true and given normals exclude each other"));
+        return Err(o.req("computeNormals")?.err("computeNormals: true and given normals exclude each other"));
     }
-    let mut mesh = Mesh {
-        positions,
-        normals,
-        uvs,
-        colors,
-        indices,
-        groups: Vec::new(),
-    };
+    let mut mesh = Mesh { positions, normals, uvs, colors, indices, groups: Vec::new() };
     if compute {
         compute_vertex_normals(&mut mesh);
     } else {
@@ -390,7 +335,5 @@ fn attribute(at: &At, vertex_count: usize, per_vertex: usize, name: &str) -> Res
 }
 
 fn vec3s(flat: &[f32]) -> Vec<Vec3> {
-    flat.chunks_exact(3)
-        .map(|c| Vec3::new(c[0], c[1], c[2]))
-        .collect()
+    flat.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect()
 }

@@ -13,21 +13,9 @@ use crate::color::Rgb;
 use crate::scene::{Material, MaterialKind, Shading, Side};
 use std::collections::HashMap;
 
-const TYPES: &[&str] = &[
-    "MeshBasicMaterial",
-    "MeshLambertMaterial",
-    "MeshPhongMaterial",
-    "MeshStandardMaterial",
-];
+const TYPES: &[&str] = &["MeshBasicMaterial", "MeshLambertMaterial", "MeshPhongMaterial", "MeshStandardMaterial"];
 
-const COMMON: &[&str] = &[
-    "type",
-    "color",
-    "opacity",
-    "transparent",
-    "side",
-    "vertexColors",
-];
+const COMMON: &[&str] = &["type", "color", "opacity", "transparent", "side", "vertexColors"];
 const LIT: &[&str] = &["emissive", "emissiveIntensity", "shading", "flatShading"];
 const TEXTBOOK: &[&str] = &["ka", "kd"];
 const PHONG: &[&str] = &["specular", "shininess", "ks"];
@@ -56,35 +44,18 @@ fn type_name(kind: MaterialKind) -> &'static str {
 
 /// A message for `key` on a material of `kind` when `key` belongs to other material types.
 fn misplaced_field(kind: MaterialKind, key: &str) -> Option<String> {
-    if kind == MaterialKind::Basic
-        && LIT
-            .iter()
-            .chain(TEXTBOOK)
-            .chain(PHONG)
-            .chain(STANDARD)
-            .any(|k| *k == key)
-    {
-        return Some(format!(
-            "\"{key}\" is a lit-material field, but MeshBasicMaterial is unlit"
-        ));
+    if kind == MaterialKind::Basic && LIT.iter().chain(TEXTBOOK).chain(PHONG).chain(STANDARD).any(|k| *k == key) {
+        return Some(format!("\"{key}\" is a lit-material field, but MeshBasicMaterial is unlit"));
     }
-    let owners: Vec<&str> = [
-        MaterialKind::Lambert,
-        MaterialKind::Phong,
-        MaterialKind::Standard,
-    ]
-    .into_iter()
-    .filter(|k| allowed(*k).contains(&key))
-    .map(type_name)
-    .collect();
+    let owners: Vec<&str> = [MaterialKind::Lambert, MaterialKind::Phong, MaterialKind::Standard]
+        .into_iter()
+        .filter(|k| allowed(*k).contains(&key))
+        .map(type_name)
+        .collect();
     if owners.is_empty() {
         None
     } else {
-        Some(format!(
-            "\"{key}\" is not a field of {} (it belongs to {})",
-            type_name(kind),
-            owners.join(", ")
-        ))
+        Some(format!("\"{key}\" is not a field of {} (it belongs to {})", type_name(kind), owners.join(", ")))
     }
 }
 
@@ -102,11 +73,7 @@ pub(super) fn parse_material(at: &At, name: Option<String>) -> Res<Material> {
     let mut m = Material::new(kind);
     m.name = name;
     m.color = o.color_or("color", Rgb::ONE)?;
-    m.opacity = o
-        .opt("opacity", |at| {
-            at.f32_where(|v| (0.0..=1.0).contains(&v), "in [0, 1]")
-        })?
-        .unwrap_or(1.0);
+    m.opacity = o.opt("opacity", |at| at.f32_where(|v| (0.0..=1.0).contains(&v), "in [0, 1]"))?.unwrap_or(1.0);
     m.transparent = o.bool_or("transparent", false)?;
     m.side = match o.one_of_or("side", &["front", "back", "double"], "front")? {
         "back" => Side::Back,
@@ -124,9 +91,7 @@ pub(super) fn parse_material(at: &At, name: Option<String>) -> Res<Material> {
         m.shading = match (shading, flat) {
             (Some(s), Some(f)) if (s == "flat") != f => {
                 let at = o.req("flatShading")?;
-                return Err(at.err(format!(
-                    "flatShading: {f} conflicts with shading \"{s}\" (give one of them)"
-                )));
+                return Err(at.err(format!("flatShading: {f} conflicts with shading \"{s}\" (give one of them)")));
             }
             (Some("flat"), _) | (None, Some(true)) => Shading::Flat,
             (Some("gouraud"), _) => Shading::Gouraud,
@@ -147,9 +112,7 @@ pub(super) fn parse_material(at: &At, name: Option<String>) -> Res<Material> {
         m.roughness = o.opt("roughness", unit)?.unwrap_or(1.0);
         m.metalness = o.opt("metalness", unit)?.unwrap_or(0.0);
         // Parsed and validated above, so the file is checked in full; rendering it comes later.
-        return Err(o
-            .req("type")?
-            .err("MeshStandardMaterial is not supported yet"));
+        return Err(o.req("type")?.err("MeshStandardMaterial is not supported yet"));
     }
     Ok(m)
 }
@@ -167,10 +130,7 @@ pub(super) fn parse_material_map(at: &At) -> Res<Materials> {
     let o = at.object()?;
     let mut mats = Materials::default();
     for (name, value) in o.map {
-        let field = At {
-            value,
-            pointer: format!("{}/{}", o.pointer, escape_token(name)),
-        };
+        let field = At { value, pointer: format!("{}/{}", o.pointer, escape_token(name)) };
         let material = parse_material(&field, Some(name.clone()))?;
         mats.by_name.insert(name.clone(), mats.list.len());
         mats.list.push(material);
@@ -203,9 +163,7 @@ impl Materials {
                     } else {
                         format!("defined: {}", known.join(", "))
                     };
-                    Err(at.err(format!(
-                        "no material named \"{name}\" in \"materials\" ({defined})"
-                    )))
+                    Err(at.err(format!("no material named \"{name}\" in \"materials\" ({defined})")))
                 }
             },
             serde_json::Value::Object(_) => {
@@ -213,10 +171,7 @@ impl Materials {
                 self.list.push(material);
                 Ok(self.list.len() - 1)
             }
-            other => Err(at.err(format!(
-                "expected a material name or a material object, found {}",
-                json_type(other)
-            ))),
+            other => Err(at.err(format!("expected a material name or a material object, found {}", json_type(other)))),
         }
     }
 

@@ -33,13 +33,7 @@ pub(crate) struct Ctx<'a> {
 
 /// Reads a whole native scene from its parsed JSON.
 pub(crate) fn parse(value: &Value, file: &Path, limits: &Limits) -> Res<Scene> {
-    let mut ctx = Ctx {
-        file,
-        limits,
-        vertices: 0,
-        triangles: 0,
-        nodes: 0,
-    };
+    let mut ctx = Ctx { file, limits, vertices: 0, triangles: 0, nodes: 0 };
     scene::parse_scene(&At::root(value), &mut ctx)
 }
 

@@ -16,9 +16,7 @@ use crate::geometry::Mesh;
 use crate::scene::Node;
 use glam::{DMat4, DVec3, DVec4};
 
-const OBJECT_KEYS: &[&str] = &[
-    "name", "geometry", "material", "position", "rotation", "scale", "children",
-];
+const OBJECT_KEYS: &[&str] = &["name", "geometry", "material", "position", "rotation", "scale", "children"];
 
 /// Reads the top-level `objects` list (its nodes have depth 1).
 pub(super) fn parse_objects(
@@ -40,36 +38,18 @@ fn parse_list(
     let items = at.array()?;
     let mut nodes = Vec::new();
     for (i, value) in items.iter().enumerate() {
-        nodes.push(parse_node(
-            &at.index(i, value),
-            depth,
-            ctx,
-            mats,
-            geometries,
-        )?);
+        nodes.push(parse_node(&at.index(i, value), depth, ctx, mats, geometries)?);
     }
     Ok(nodes)
 }
 
-fn parse_node(
-    at: &At,
-    depth: usize,
-    ctx: &mut Ctx,
-    mats: &mut Materials,
-    geometries: &mut Vec<Mesh>,
-) -> Res<Node> {
+fn parse_node(at: &At, depth: usize, ctx: &mut Ctx, mats: &mut Materials, geometries: &mut Vec<Mesh>) -> Res<Node> {
     if depth > ctx.limits.max_node_depth {
-        return Err(at.err(format!(
-            "objects nest {depth} deep, over the limit of {}",
-            ctx.limits.max_node_depth
-        )));
+        return Err(at.err(format!("objects nest {depth} deep, over the limit of {}", ctx.limits.max_node_depth)));
     }
     ctx.nodes += 1;
     if ctx.nodes > ctx.limits.max_nodes {
-        return Err(at.err(format!(
-            "more than {} objects, over the limit",
-            ctx.limits.max_nodes
-        )));
+        return Err(at.err(format!("more than {} objects, over the limit", ctx.limits.max_nodes)));
     }
     let o = at.object()?;
     o.only(OBJECT_KEYS)?;
@@ -94,13 +74,7 @@ fn parse_node(
         Some(c) => parse_list(&c, depth + 1, ctx, mats, geometries)?,
         None => Vec::new(),
     };
-    Ok(Node {
-        name,
-        matrix,
-        geometry,
-        material,
-        children,
-    })
+    Ok(Node { name, matrix, geometry, material, children })
 }
 
 /// `position`, `rotation` (degrees, XYZ) and `scale` (a number or a triple) as T·R·S.
@@ -121,9 +95,7 @@ fn local_matrix(o: &Obj) -> Res<DMat4> {
                 }
             };
             if s.x == 0.0 || s.y == 0.0 || s.z == 0.0 {
-                return Err(at.err(
-                    "scale must not be 0 (the object would collapse and its normals be undefined)",
-                ));
+                return Err(at.err("scale must not be 0 (the object would collapse and its normals be undefined)"));
             }
             s
         }
@@ -137,11 +109,7 @@ fn local_matrix(o: &Obj) -> Res<DMat4> {
 
 /// three.js `Quaternion.setFromEuler(order XYZ)` followed by `Matrix4.compose`.
 fn compose(position: DVec3, rotation_degrees: DVec3, scale: DVec3) -> DMat4 {
-    let (x, y, z) = (
-        deg_to_rad(rotation_degrees.x),
-        deg_to_rad(rotation_degrees.y),
-        deg_to_rad(rotation_degrees.z),
-    );
+    let (x, y, z) = (deg_to_rad(rotation_degrees.x), deg_to_rad(rotation_degrees.y), deg_to_rad(rotation_degrees.z));
     let (c1, c2, c3) = ((x / 2.0).cos(), (y / 2.0).cos(), (z / 2.0).cos());
     let (s1, s2, s3) = ((x / 2.0).sin(), (y / 2.0).sin(), (z / 2.0).sin());
     let qx = s1 * c2 * c3 + c1 * s2 * s3;
@@ -168,11 +136,7 @@ mod tests {
 
     #[test]
     fn compose_is_translation_times_rx_ry_rz_times_scale() {
-        let (p, r, s) = (
-            DVec3::new(1.0, 2.0, 3.0),
-            DVec3::new(30.0, 45.0, 60.0),
-            DVec3::new(2.0, 3.0, 4.0),
-        );
+        let (p, r, s) = (DVec3::new(1.0, 2.0, 3.0), DVec3::new(30.0, 45.0, 60.0), DVec3::new(2.0, 3.0, 4.0));
         let expected = DMat4::from_translation(p)
             * DMat4::from_rotation_x(r.x.to_radians())
             * DMat4::from_rotation_y(r.y.to_radians())

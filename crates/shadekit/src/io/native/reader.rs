@@ -40,11 +40,7 @@ pub(crate) fn type_name(value: &Value) -> &'static str {
 
 /// Formats a list of allowed names for a message: `"a", "b", "c"`.
 fn quoted_list(names: &[&str]) -> String {
-    names
-        .iter()
-        .map(|n| format!("\"{n}\""))
-        .collect::<Vec<_>>()
-        .join(", ")
+    names.iter().map(|n| format!("\"{n}\"")).collect::<Vec<_>>().join(", ")
 }
 
 /// A value of the file and its JSON pointer.
@@ -57,33 +53,21 @@ pub(crate) struct At<'a> {
 impl<'a> At<'a> {
     /// The whole document (pointer `""`).
     pub fn root(value: &'a Value) -> Self {
-        At {
-            value,
-            pointer: String::new(),
-        }
+        At { value, pointer: String::new() }
     }
 
     /// An error at this value.
     pub fn err(&self, message: impl Into<String>) -> Invalid {
-        Invalid {
-            pointer: self.pointer.clone(),
-            message: message.into(),
-        }
+        Invalid { pointer: self.pointer.clone(), message: message.into() }
     }
 
     fn type_err(&self, expected: &str) -> Invalid {
-        self.err(format!(
-            "expected {expected}, found {}",
-            type_name(self.value)
-        ))
+        self.err(format!("expected {expected}, found {}", type_name(self.value)))
     }
 
     /// The element `index` of an array value (the caller knows it exists).
     pub fn index(&self, index: usize, value: &'a Value) -> At<'a> {
-        At {
-            value,
-            pointer: format!("{}/{index}", self.pointer),
-        }
+        At { value, pointer: format!("{}/{index}", self.pointer) }
     }
 
     /// The element `index` of an array value with its pointer (the array itself if there is none).
@@ -96,10 +80,7 @@ impl<'a> At<'a> {
 
     pub fn object(&self) -> Res<Obj<'a>> {
         match self.value {
-            Value::Object(map) => Ok(Obj {
-                map,
-                pointer: self.pointer.clone(),
-            }),
+            Value::Object(map) => Ok(Obj { map, pointer: self.pointer.clone() }),
             _ => Err(self.type_err("an object")),
         }
     }
@@ -114,18 +95,11 @@ impl<'a> At<'a> {
 
     /// The elements of an array, each with its pointer.
     pub fn items(&self) -> Res<Vec<At<'a>>> {
-        Ok(self
-            .array()?
-            .iter()
-            .enumerate()
-            .map(|(i, v)| self.index(i, v))
-            .collect())
+        Ok(self.array()?.iter().enumerate().map(|(i, v)| self.index(i, v)).collect())
     }
 
     pub fn bool(&self) -> Res<bool> {
-        self.value
-            .as_bool()
-            .ok_or_else(|| self.type_err("a boolean"))
+        self.value.as_bool().ok_or_else(|| self.type_err("a boolean"))
     }
 
     pub fn str(&self) -> Res<&'a str> {
@@ -148,9 +122,7 @@ impl<'a> At<'a> {
         if narrow.is_finite() {
             Ok(narrow)
         } else {
-            Err(self.err(format!(
-                "{v} is too large (numbers are stored as 32-bit floats)"
-            )))
+            Err(self.err(format!("{v} is too large (numbers are stored as 32-bit floats)")))
         }
     }
 
@@ -180,10 +152,7 @@ impl<'a> At<'a> {
     pub fn triple_f32(&self) -> Res<[f32; 3]> {
         let items = self.array()?;
         if items.len() != 3 {
-            return Err(self.err(format!(
-                "expected an array of 3 numbers, found {} elements",
-                items.len()
-            )));
+            return Err(self.err(format!("expected an array of 3 numbers, found {} elements", items.len())));
         }
         let mut out = [0.0f32; 3];
         for (i, v) in items.iter().enumerate() {
@@ -195,10 +164,7 @@ impl<'a> At<'a> {
     fn triple(&self) -> Res<[f64; 3]> {
         let items = self.array()?;
         if items.len() != 3 {
-            return Err(self.err(format!(
-                "expected an array of 3 numbers, found {} elements",
-                items.len()
-            )));
+            return Err(self.err(format!("expected an array of 3 numbers, found {} elements", items.len())));
         }
         let mut out = [0.0; 3];
         for (i, v) in items.iter().enumerate() {
@@ -212,17 +178,12 @@ impl<'a> At<'a> {
     pub fn color(&self) -> Res<Rgb> {
         match self.value {
             Value::String(s) => parse_hex(s).ok_or_else(|| {
-                self.err(format!(
-                    "expected a colour \"#rrggbb\" or [r, g, b], found the string \"{s}\""
-                ))
+                self.err(format!("expected a colour \"#rrggbb\" or [r, g, b], found the string \"{s}\""))
             }),
             Value::Array(_) => {
                 let items = self.array()?;
                 if items.len() != 3 {
-                    return Err(self.err(format!(
-                        "expected a colour [r, g, b], found {} elements",
-                        items.len()
-                    )));
+                    return Err(self.err(format!("expected a colour [r, g, b], found {} elements", items.len())));
                 }
                 let mut out = [0.0f32; 3];
                 for (i, v) in items.iter().enumerate() {
@@ -241,10 +202,7 @@ impl<'a> At<'a> {
         if options.contains(&s) {
             Ok(s)
         } else {
-            Err(self.err(format!(
-                "expected one of {}, found \"{s}\"",
-                quoted_list(options)
-            )))
+            Err(self.err(format!("expected one of {}, found \"{s}\"", quoted_list(options))))
         }
     }
 
@@ -281,10 +239,7 @@ pub(crate) struct Obj<'a> {
 impl<'a> Obj<'a> {
     /// An error at this object.
     pub fn err(&self, message: impl Into<String>) -> Invalid {
-        Invalid {
-            pointer: self.pointer.clone(),
-            message: message.into(),
-        }
+        Invalid { pointer: self.pointer.clone(), message: message.into() }
     }
 
     /// Rejects every key not in `allowed`; the error points at the first unknown key.
@@ -298,12 +253,8 @@ impl<'a> Obj<'a> {
         for key in self.map.keys() {
             if !allowed.contains(&key.as_str()) {
                 let pointer = self.key_pointer(key);
-                let message = hint(key).unwrap_or_else(|| {
-                    format!(
-                        "unknown key \"{key}\" (allowed here: {})",
-                        quoted_list(allowed)
-                    )
-                });
+                let message = hint(key)
+                    .unwrap_or_else(|| format!("unknown key \"{key}\" (allowed here: {})", quoted_list(allowed)));
                 return Err(Invalid { pointer, message });
             }
         }
@@ -315,16 +266,12 @@ impl<'a> Obj<'a> {
     }
 
     pub fn get(&self, key: &str) -> Option<At<'a>> {
-        self.map.get(key).map(|value| At {
-            value,
-            pointer: self.key_pointer(key),
-        })
+        self.map.get(key).map(|value| At { value, pointer: self.key_pointer(key) })
     }
 
     /// A required field.
     pub fn req(&self, key: &str) -> Res<At<'a>> {
-        self.get(key)
-            .ok_or_else(|| self.err(format!("missing required field \"{key}\"")))
+        self.get(key).ok_or_else(|| self.err(format!("missing required field \"{key}\"")))
     }
 
     /// `f(field)` when the field is present.
@@ -366,13 +313,7 @@ pub(crate) fn flat_f32(at: &At) -> Res<Vec<f32>> {
     for (i, v) in items.iter().enumerate() {
         match v.as_f64() {
             Some(x) if x.is_finite() && (x as f32).is_finite() => out.push(x as f32),
-            _ => {
-                return Err(at
-                    .index(i, v)
-                    .f32()
-                    .err()
-                    .unwrap_or_else(|| at.index(i, v).err("invalid number")))
-            }
+            _ => return Err(at.index(i, v).f32().err().unwrap_or_else(|| at.index(i, v).err("invalid number"))),
         }
     }
     Ok(out)
@@ -404,10 +345,7 @@ mod tests {
     use serde_json::json;
 
     fn at(v: &Value) -> At<'_> {
-        At {
-            value: v,
-            pointer: "/x".into(),
-        }
+        At { value: v, pointer: "/x".into() }
     }
 
     #[test]
@@ -428,15 +366,9 @@ mod tests {
         assert_eq!(e.message, "expected a number, found a string");
         assert_eq!(e.pointer, "/x");
         let v = json!([1, 2]);
-        assert_eq!(
-            at(&v).object().unwrap_err().message,
-            "expected an object, found an array"
-        );
+        assert_eq!(at(&v).object().unwrap_err().message, "expected an object, found an array");
         let v = json!(null);
-        assert_eq!(
-            at(&v).bool().unwrap_err().message,
-            "expected a boolean, found null"
-        );
+        assert_eq!(at(&v).bool().unwrap_err().message, "expected a boolean, found null");
     }
 
     #[test]
@@ -460,11 +392,7 @@ mod tests {
         let v = json!([1, 1]);
         assert!(at(&v).color().is_err());
         let v = json!(7);
-        assert!(at(&v)
-            .color()
-            .unwrap_err()
-            .message
-            .contains("found a number"));
+        assert!(at(&v).color().unwrap_err().message.contains("found a number"));
     }
 
     #[test]
@@ -486,10 +414,7 @@ mod tests {
 
     #[test]
     fn vectors_need_three_numbers() {
-        assert_eq!(
-            at(&json!([1, 2, 3])).vec3().unwrap(),
-            DVec3::new(1.0, 2.0, 3.0)
-        );
+        assert_eq!(at(&json!([1, 2, 3])).vec3().unwrap(), DVec3::new(1.0, 2.0, 3.0));
         assert!(at(&json!([1, 2])).vec3().is_err());
         let e = at(&json!([1, "2", 3])).vec3().unwrap_err();
         assert_eq!(e.pointer, "/x/1");
@@ -498,10 +423,7 @@ mod tests {
     #[test]
     fn one_of_lists_the_options() {
         let e = at(&json!("fancy")).one_of(&["flat", "phong"]).unwrap_err();
-        assert_eq!(
-            e.message,
-            "expected one of \"flat\", \"phong\", found \"fancy\""
-        );
+        assert_eq!(e.message, "expected one of \"flat\", \"phong\", found \"fancy\"");
     }
 
     #[test]

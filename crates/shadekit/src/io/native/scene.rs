@@ -11,26 +11,13 @@ use super::objects;
 use super::reader::{At, Obj, Res};
 use super::Ctx;
 use crate::color::Rgb;
-use crate::scene::{
-    look_at_matrix, Camera, Light, LightKind, LightingModel, Projection, Scene, ToneMapping,
-};
+use crate::scene::{look_at_matrix, Camera, Light, LightKind, LightingModel, Projection, Scene, ToneMapping};
 use glam::{DMat4, DVec3};
 
-const TOP_KEYS: &[&str] = &[
-    "model",
-    "background",
-    "size",
-    "toneMapping",
-    "toneMappingExposure",
-    "camera",
-    "lights",
-    "materials",
-    "objects",
-];
+const TOP_KEYS: &[&str] =
+    &["model", "background", "size", "toneMapping", "toneMappingExposure", "camera", "lights", "materials", "objects"];
 
-const TONE_MAPPINGS: &[&str] = &[
-    "none", "linear", "reinhard", "cineon", "aces", "agx", "neutral",
-];
+const TONE_MAPPINGS: &[&str] = &["none", "linear", "reinhard", "cineon", "aces", "agx", "neutral"];
 
 pub(super) fn parse_scene(root: &At, ctx: &mut Ctx) -> Res<Scene> {
     let top = root.object()?;
@@ -48,11 +35,8 @@ pub(super) fn parse_scene(root: &At, ctx: &mut Ctx) -> Res<Scene> {
     if let Some(at) = top.get("toneMapping") {
         scene.tone_mapping = parse_tone_mapping(&at, scene.model)?;
     }
-    scene.tone_mapping_exposure = top
-        .opt("toneMappingExposure", |at| {
-            at.f32_where(|v| v >= 0.0, "a number ≥ 0")
-        })?
-        .unwrap_or(1.0);
+    scene.tone_mapping_exposure =
+        top.opt("toneMappingExposure", |at| at.f32_where(|v| v >= 0.0, "a number ≥ 0"))?.unwrap_or(1.0);
     scene.camera = top.opt("camera", parse_camera)?;
     if let Some(at) = top.get("lights") {
         scene.lights = parse_lights(&at, ctx)?;
@@ -71,16 +55,11 @@ pub(super) fn parse_scene(root: &At, ctx: &mut Ctx) -> Res<Scene> {
 fn parse_size(at: &At, ctx: &Ctx) -> Res<[u32; 2]> {
     let items = at.array()?;
     if items.len() != 2 {
-        return Err(at.err(format!(
-            "expected [width, height], found {} elements",
-            items.len()
-        )));
+        return Err(at.err(format!("expected [width, height], found {} elements", items.len())));
     }
     let width = at.element(0).positive_integer()?;
     let height = at.element(1).positive_integer()?;
-    ctx.limits
-        .check_image_size(width, height)
-        .map_err(|m| at.err(m))?;
+    ctx.limits.check_image_size(width, height).map_err(|m| at.err(m))?;
     match (u32::try_from(width), u32::try_from(height)) {
         (Ok(w), Ok(h)) => Ok([w, h]),
         _ => Err(at.err(format!("image size {width}x{height} is too large"))),
@@ -97,58 +76,31 @@ fn parse_tone_mapping(at: &At, model: LightingModel) -> Res<ToneMapping> {
     match name {
         "none" => Ok(ToneMapping::None),
         "linear" => Ok(ToneMapping::Linear),
-        other => Err(at.err(format!(
-            "toneMapping \"{other}\" is not supported yet (supported: \"none\", \"linear\")"
-        ))),
+        other => Err(at.err(format!("toneMapping \"{other}\" is not supported yet (supported: \"none\", \"linear\")"))),
     }
 }
 
-const PERSPECTIVE_KEYS: &[&str] = &[
-    "type", "fov", "near", "far", "aspect", "zoom", "position", "up", "lookAt",
-];
-const ORTHOGRAPHIC_KEYS: &[&str] = &[
-    "type", "left", "right", "top", "bottom", "near", "far", "zoom", "position", "up", "lookAt",
-];
+const PERSPECTIVE_KEYS: &[&str] = &["type", "fov", "near", "far", "aspect", "zoom", "position", "up", "lookAt"];
+const ORTHOGRAPHIC_KEYS: &[&str] =
+    &["type", "left", "right", "top", "bottom", "near", "far", "zoom", "position", "up", "lookAt"];
 
 fn parse_camera(at: &At) -> Res<Camera> {
     let o = at.object()?;
     let kind = o.kind(&["PerspectiveCamera", "OrthographicCamera"])?;
     let perspective = kind == "PerspectiveCamera";
-    o.only(if perspective {
-        PERSPECTIVE_KEYS
-    } else {
-        ORTHOGRAPHIC_KEYS
-    })?;
+    o.only(if perspective { PERSPECTIVE_KEYS } else { ORTHOGRAPHIC_KEYS })?;
 
-    let near = o
-        .opt("near", |at| at.f64_where(|v| v > 0.0, "a number > 0"))?
-        .unwrap_or(0.1);
+    let near = o.opt("near", |at| at.f64_where(|v| v > 0.0, "a number > 0"))?.unwrap_or(0.1);
     let far = match o.get("far") {
         Some(at) => at.f64_where(|v| v > near, &format!("a number > near ({near})"))?,
         None if 2000.0 > near => 2000.0,
-        None => {
-            return Err(o.err(format!(
-                "near ({near}) must be less than far (default 2000)"
-            )))
-        }
+        None => return Err(o.err(format!("near ({near}) must be less than far (default 2000)"))),
     };
-    let zoom = o
-        .opt("zoom", |at| at.f64_where(|v| v > 0.0, "a number > 0"))?
-        .unwrap_or(1.0);
+    let zoom = o.opt("zoom", |at| at.f64_where(|v| v > 0.0, "a number > 0"))?.unwrap_or(1.0);
     let projection = if perspective {
-        let fov = o
-            .opt("fov", |at| {
-                at.f64_where(|v| v > 0.0 && v < 180.0, "in (0, 180) degrees")
-            })?
-            .unwrap_or(50.0);
+        let fov = o.opt("fov", |at| at.f64_where(|v| v > 0.0 && v < 180.0, "in (0, 180) degrees"))?.unwrap_or(50.0);
         let aspect = o.opt("aspect", |at| at.f64_where(|v| v > 0.0, "a number > 0"))?;
-        Projection::Perspective {
-            fov,
-            near,
-            far,
-            aspect,
-            zoom,
-        }
+        Projection::Perspective { fov, near, far, aspect, zoom }
     } else {
         let left = o.f64_or("left", -1.0)?;
         let right = o.f64_or("right", 1.0)?;
@@ -160,15 +112,7 @@ fn parse_camera(at: &At) -> Res<Camera> {
         if top == bottom {
             return Err(o.err(format!("top and bottom must differ (both are {top})")));
         }
-        Projection::Orthographic {
-            left,
-            right,
-            top,
-            bottom,
-            near,
-            far,
-            zoom,
-        }
+        Projection::Orthographic { left, right, top, bottom, near, far, zoom }
     };
 
     let position = o.vec3_or("position", DVec3::ZERO)?;
@@ -190,9 +134,7 @@ fn parse_camera(at: &At) -> Res<Camera> {
             }
             let m = look_at_matrix(position, target, up);
             if !m.is_finite() {
-                return Err(
-                    at.err("the camera orientation from position, up and lookAt is not finite")
-                );
+                return Err(at.err("the camera orientation from position, up and lookAt is not finite"));
             }
             m
         }
@@ -201,21 +143,12 @@ fn parse_camera(at: &At) -> Res<Camera> {
     Ok(Camera { projection, world })
 }
 
-const LIGHT_TYPES: &[&str] = &[
-    "AmbientLight",
-    "HemisphereLight",
-    "DirectionalLight",
-    "PointLight",
-    "SpotLight",
-];
+const LIGHT_TYPES: &[&str] = &["AmbientLight", "HemisphereLight", "DirectionalLight", "PointLight", "SpotLight"];
 
 fn parse_lights(at: &At, ctx: &Ctx) -> Res<Vec<Light>> {
     let count = at.array()?.len();
     if count > ctx.limits.max_lights {
-        return Err(at.err(format!(
-            "{count} lights, over the limit of {}",
-            ctx.limits.max_lights
-        )));
+        return Err(at.err(format!("{count} lights, over the limit of {}", ctx.limits.max_lights)));
     }
     at.items()?.iter().map(parse_light).collect()
 }
@@ -227,15 +160,7 @@ fn parse_light(at: &At) -> Res<Light> {
         "AmbientLight" => &["type", "color", "intensity"],
         "HemisphereLight" => &["type", "color", "intensity", "groundColor", "position"],
         "DirectionalLight" => &["type", "color", "intensity", "position", "target"],
-        "PointLight" => &[
-            "type",
-            "color",
-            "intensity",
-            "position",
-            "distance",
-            "decay",
-            "attenuation",
-        ],
+        "PointLight" => &["type", "color", "intensity", "position", "distance", "decay", "attenuation"],
         _ => &[
             "type",
             "color",
@@ -251,9 +176,7 @@ fn parse_light(at: &At) -> Res<Light> {
     };
     o.only(allowed)?;
     let color = o.color_or("color", Rgb::ONE)?;
-    let intensity = o
-        .opt("intensity", |at| at.f32_where(|v| v >= 0.0, "a number ≥ 0"))?
-        .unwrap_or(1.0);
+    let intensity = o.opt("intensity", |at| at.f32_where(|v| v >= 0.0, "a number ≥ 0"))?.unwrap_or(1.0);
     let kind = match kind {
         "AmbientLight" => LightKind::Ambient,
         "HemisphereLight" => {
@@ -273,42 +196,19 @@ fn parse_light(at: &At) -> Res<Light> {
         "PointLight" => {
             let position = o.vec3_or("position", DVec3::ZERO)?;
             let (distance, decay, attenuation) = falloff(&o)?;
-            LightKind::Point {
-                position,
-                distance,
-                decay,
-                attenuation,
-            }
+            LightKind::Point { position, distance, decay, attenuation }
         }
         _ => {
             let (position, target) = position_target(&o)?;
-            let angle = o
-                .opt("angle", |at| {
-                    at.f32_where(|v| v > 0.0 && v <= 90.0, "in (0, 90] degrees")
-                })?
-                .unwrap_or(60.0);
-            let penumbra = o
-                .opt("penumbra", |at| {
-                    at.f32_where(|v| (0.0..=1.0).contains(&v), "in [0, 1]")
-                })?
-                .unwrap_or(0.0);
+            let angle =
+                o.opt("angle", |at| at.f32_where(|v| v > 0.0 && v <= 90.0, "in (0, 90] degrees"))?.unwrap_or(60.0);
+            let penumbra =
+                o.opt("penumbra", |at| at.f32_where(|v| (0.0..=1.0).contains(&v), "in [0, 1]"))?.unwrap_or(0.0);
             let (distance, decay, attenuation) = falloff(&o)?;
-            LightKind::Spot {
-                position,
-                target,
-                angle,
-                penumbra,
-                distance,
-                decay,
-                attenuation,
-            }
+            LightKind::Spot { position, target, angle, penumbra, distance, decay, attenuation }
         }
     };
-    Ok(Light {
-        color,
-        intensity,
-        kind,
-    })
+    Ok(Light { color, intensity, kind })
 }
 
 /// `position` (default [0, 1, 0]) and `target` (default origin) of a directional or spot light.
@@ -327,19 +227,13 @@ fn position_target(o: &Obj) -> Res<(DVec3, DVec3)> {
 
 /// `distance`, `decay` (threejs model) and `attenuation` (textbook model).
 fn falloff(o: &Obj) -> Res<(f32, f32, [f32; 3])> {
-    let distance = o
-        .opt("distance", |at| at.f32_where(|v| v >= 0.0, "a number ≥ 0"))?
-        .unwrap_or(0.0);
-    let decay = o
-        .opt("decay", |at| at.f32_where(|v| v >= 0.0, "a number ≥ 0"))?
-        .unwrap_or(2.0);
+    let distance = o.opt("distance", |at| at.f32_where(|v| v >= 0.0, "a number ≥ 0"))?.unwrap_or(0.0);
+    let decay = o.opt("decay", |at| at.f32_where(|v| v >= 0.0, "a number ≥ 0"))?.unwrap_or(2.0);
     let attenuation = match o.get("attenuation") {
         Some(at) => {
             let k = at.triple_f32()?;
             if let Some(i) = k.iter().position(|&c| c < 0.0) {
-                return Err(at
-                    .element(i)
-                    .err(format!("must be a number ≥ 0, found {}", k[i])));
+                return Err(at.element(i).err(format!("must be a number ≥ 0, found {}", k[i])));
             }
             if k == [0.0; 3] {
                 return Err(at.err("attenuation [k_c, k_l, k_q] must not be all 0"));
