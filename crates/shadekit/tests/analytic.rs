@@ -59,7 +59,7 @@ fn sphere_scene(model: LightingModel) -> Scene {
     m.shininess = SHININESS as f32;
     scene.materials.push(m);
     scene.geometries.push(SphereGeometry { width_segments: 512, height_segments: 256, ..Default::default() }.build());
-    scene.objects.push(Node { name: None, matrix: DMat4::IDENTITY, geometry: Some(0), material: 0, children: vec![] });
+    scene.objects.push(Node::mesh(0, 0, DMat4::IDENTITY));
     scene
 }
 

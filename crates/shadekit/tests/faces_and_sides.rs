@@ -26,7 +26,7 @@ fn lit_scene(side: Side, matrix: DMat4) -> Scene {
     m.side = side;
     s.materials.push(m);
     s.geometries.push(SphereGeometry { width_segments: 48, height_segments: 24, ..Default::default() }.build());
-    s.objects.push(Node { name: None, matrix, geometry: Some(0), material: 0, children: vec![] });
+    s.objects.push(Node::mesh(0, 0, matrix));
     s
 }
 
@@ -107,7 +107,7 @@ fn a_point_light_on_a_vertex_gives_non_finite_pixels_written_black_and_counted()
         indices: vec![0, 1, 2],
         ..Default::default()
     });
-    s.objects.push(Node { name: None, matrix: DMat4::IDENTITY, geometry: Some(0), material: 0, children: vec![] });
+    s.objects.push(Node::mesh(0, 0, DMat4::IDENTITY));
     let f = render(&s, &RenderOptions { aovs: vec![Aov::Diffuse, Aov::Washout], ..Default::default() }).unwrap();
     assert!(f.report.non_finite_pixels > 100, "{}", f.report.non_finite_pixels);
     let (x, y) = f.report.non_finite_examples[0];

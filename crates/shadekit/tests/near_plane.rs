@@ -135,13 +135,7 @@ fn scene(view: &View) -> Scene {
 fn add(scene: &mut Scene, mesh: Mesh, material: Material, matrix: DMat4) {
     scene.geometries.push(mesh);
     scene.materials.push(material);
-    scene.objects.push(Node {
-        name: None,
-        matrix,
-        geometry: Some(scene.geometries.len() - 1),
-        material: scene.materials.len() - 1,
-        children: vec![],
-    });
+    scene.objects.push(Node::mesh(scene.geometries.len() - 1, scene.materials.len() - 1, matrix));
 }
 
 /// Renders and checks that every value was finite.

@@ -448,13 +448,7 @@ fn perspective_plane_render_has_no_background_pixel() {
             let mut scene = plane_scene(w, h);
             scene.materials.push(basic(Vec3::ONE, side));
             scene.geometries.push(plane_mesh());
-            scene.objects.push(Node {
-                name: None,
-                matrix: DMat4::IDENTITY,
-                geometry: Some(0),
-                material: 0,
-                children: vec![],
-            });
+            scene.objects.push(Node::mesh(0, 0, DMat4::IDENTITY));
             let frame = render(&scene, &RenderOptions::default()).expect("renders");
             assert_eq!(
                 frame.report.non_finite_pixels, 0,
@@ -501,8 +495,8 @@ fn perspective_plane_split_into_two_draws_matches_coverage() {
     scene.materials.push(basic(Vec3::new(0.0, 1.0, 0.0), Side::Double));
     scene.geometries.push(split(true));
     scene.geometries.push(split(false));
-    scene.objects.push(Node { name: None, matrix: DMat4::IDENTITY, geometry: Some(0), material: 0, children: vec![] });
-    scene.objects.push(Node { name: None, matrix: DMat4::IDENTITY, geometry: Some(1), material: 1, children: vec![] });
+    scene.objects.push(Node::mesh(0, 0, DMat4::IDENTITY));
+    scene.objects.push(Node::mesh(1, 1, DMat4::IDENTITY));
     let frame = render(&scene, &RenderOptions::default()).expect("renders");
     assert_eq!(frame.report.non_finite_pixels, 0);
     let (mut reds, mut greens) = (0, 0);

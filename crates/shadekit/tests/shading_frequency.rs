@@ -61,7 +61,7 @@ fn scene(shading: Shading, perspective: bool, with_normals: bool) -> Scene {
     s.geometries.push(mesh);
     // Perspective variant: tilt the triangle so depth varies across it.
     let matrix = if perspective { DMat4::from_rotation_y(0.9) * DMat4::from_rotation_x(-0.5) } else { DMat4::IDENTITY };
-    s.objects.push(Node { name: None, matrix, geometry: Some(0), material: 0, children: vec![] });
+    s.objects.push(Node::mesh(0, 0, matrix));
     s
 }
 
@@ -192,7 +192,7 @@ fn distinct_colours(model: LightingModel, kind: MaterialKind, with_point_light: 
     m.shading = Shading::Flat;
     s.materials.push(m);
     s.geometries.push(IcosahedronGeometry::default().build());
-    s.objects.push(Node { name: None, matrix: DMat4::IDENTITY, geometry: Some(0), material: 0, children: vec![] });
+    s.objects.push(Node::mesh(0, 0, DMat4::IDENTITY));
     let frame = render(&s, &RenderOptions::default()).unwrap();
     let background = [0u8, 0, 0];
     frame.color.chunks_exact(3).map(|p| [p[0], p[1], p[2]]).filter(|p| *p != background).collect::<HashSet<_>>().len()

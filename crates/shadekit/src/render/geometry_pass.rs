@@ -120,7 +120,7 @@ impl Prepared<'_> {
 
     fn setup_draw(&self, draw_index: usize, draw: &Draw, verts: &DrawVertices) -> (Vec<RasterTriangle>, Vec<FaceData>) {
         let viewport = Viewport { width: self.width, height: self.height };
-        let indices = &draw.mesh.indices;
+        let indices = &draw.mesh.indices[draw.first_index..draw.first_index + draw.index_count];
         let mut tris = Vec::with_capacity(indices.len() / 3);
         let mut faces = Vec::new();
         let needs_face = draw.mode == Mode::Flat || draw.mode == Mode::Unlit && verts.out.view_normal.is_none();

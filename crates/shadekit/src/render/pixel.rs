@@ -25,7 +25,7 @@ impl Prepared<'_> {
         let draw = &self.draws[tri.draw as usize];
         let verts = &pass.vertices[tri.draw as usize];
         let (_, b) = tri.interpolation_weights(px, py);
-        let t = tri.triangle as usize * 3;
+        let t = draw.first_index + tri.triangle as usize * 3;
         let idx = [draw.mesh.indices[t], draw.mesh.indices[t + 1], draw.mesh.indices[t + 2]];
         let w = [b.x, b.y, b.z];
         let lerp3 = |v: &[Vec3]| v[idx[0] as usize] * w[0] + v[idx[1] as usize] * w[1] + v[idx[2] as usize] * w[2];

@@ -10,9 +10,9 @@ use super::RenderError;
 use crate::geometry::Mesh;
 use crate::image::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 use crate::raster::setup::Cull;
-use crate::scene::{LightingModel, MaterialKind, Scene, Shading, Side, ToneMapping};
+use crate::scene::{DrawOrder, LightingModel, MaterialKind, Scene, Shading, Side, ToneMapping};
 use crate::shading::{tonemap, LightSet, SurfaceMaterial};
-use glam::{DMat3, Mat3, Mat4, Vec3};
+use glam::{DMat3, DVec3, Mat3, Mat4, Vec3};
 
 /// How a draw's pixels get their colour.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,6 +25,9 @@ pub enum Mode {
 
 pub struct Draw<'s> {
     pub mesh: &'s Mesh,
+    /// The part of `mesh.indices` this draw rasterizes (a whole mesh, or one geometry group).
+    pub first_index: usize,
+    pub index_count: usize,
     pub material: usize,
     pub model_view: Mat4,
     pub normal_matrix: Mat3,
@@ -92,40 +95,84 @@ pub fn prepare<'s>(scene: &'s Scene, size: [u32; 2]) -> Result<Prepared<'s>, Ren
     let materials: Vec<SurfaceMaterial> =
         scene.materials.iter().map(|m| SurfaceMaterial::new(m, scene.model)).collect();
     let mut draws = Vec::new();
+    let mut sort_keys = Vec::new();
     let mut problem = None;
+    let mut tree_index = 0usize;
+    let view_projection = camera.projection_matrix(aspect) * view;
     scene.visit(|node, world| {
+        tree_index += 1;
         let Some(g) = node.geometry else { return };
         let name = || node.name.clone().unwrap_or_else(|| "(unnamed)".into());
-        let (Some(mesh), Some(material)) = (scene.geometries.get(g), scene.materials.get(node.material)) else {
-            problem = Some(format!("object {} refers to a missing geometry or material", name()));
+        let Some(mesh) = scene.geometries.get(g) else {
+            problem = Some(format!("object {} refers to a missing geometry", name()));
             return;
         };
-        if material.transparent && material.opacity < 1.0 {
-            // The transparent pass (DESIGN.md §3, step 8) is not built yet: refuse rather than
-            // draw it opaque.
-            problem
-                .get_or_insert(format!("object {}: transparent materials (opacity < 1) are not supported yet", name()));
-            return;
-        }
+        // (material, first index, index count) of each part drawn.
+        let all = mesh.indices.len();
+        let parts: Vec<(usize, usize, usize)> = if node.group_materials.is_empty() {
+            vec![(node.material, 0, all)]
+        } else {
+            mesh.groups
+                .iter()
+                .filter_map(|grp| {
+                    let material = *node.group_materials.get(grp.material_index as usize)?;
+                    let start = (grp.start as usize).min(all);
+                    let end = (grp.start as usize).saturating_add(grp.count as usize).min(all);
+                    Some((material, start, end - start))
+                })
+                .collect()
+        };
         let mv = view * *world;
         let normal_matrix = DMat3::from_mat4(mv).inverse().transpose();
-        let mode = match (material.is_lit(), &mesh.normals, material.shading) {
-            (false, _, _) => Mode::Unlit,
-            (true, None, _) | (true, _, Shading::Flat) => Mode::Flat,
-            (true, Some(_), Shading::Gouraud) => Mode::Gouraud,
-            (true, Some(_), Shading::Phong) => Mode::Phong,
-        };
-        draws.push(Draw {
-            mesh,
-            material: node.material,
-            model_view: mv.as_mat4(),
-            normal_matrix: normal_matrix.as_mat3(),
-            mirrored: DMat3::from_mat4(*world).determinant() < 0.0,
-            mode,
-            side: material.side,
-            vertex_colors: material.vertex_colors,
-        });
+        let mirrored = DMat3::from_mat4(*world).determinant() < 0.0;
+        let sort_z = (view_projection * *world * bounding_center(mesh).extend(1.0)).z;
+        for (material_index, first_index, index_count) in parts {
+            let Some(material) = scene.materials.get(material_index) else {
+                problem = Some(format!("object {} refers to a missing material", name()));
+                return;
+            };
+            if !material.visible || index_count < 3 {
+                continue;
+            }
+            if material.transparent && material.opacity < 1.0 {
+                // The transparent pass (DESIGN.md §3, step 8) is not built yet: refuse rather
+                // than draw it opaque.
+                problem.get_or_insert(format!(
+                    "object {}: transparent materials (opacity < 1) are not supported yet",
+                    name()
+                ));
+                return;
+            }
+            let mode = match (material.is_lit(), &mesh.normals, material.shading) {
+                (false, _, _) => Mode::Unlit,
+                (true, None, _) | (true, _, Shading::Flat) => Mode::Flat,
+                (true, Some(_), Shading::Gouraud) => Mode::Gouraud,
+                (true, Some(_), Shading::Phong) => Mode::Phong,
+            };
+            sort_keys.push((node.render_order, material_index, sort_z, tree_index));
+            draws.push(Draw {
+                mesh,
+                first_index,
+                index_count,
+                material: material_index,
+                model_view: mv.as_mat4(),
+                normal_matrix: normal_matrix.as_mat3(),
+                mirrored,
+                mode,
+                side: material.side,
+                vertex_colors: material.vertex_colors,
+            });
+        }
     });
+    if scene.draw_order == DrawOrder::ThreeJs {
+        let mut order: Vec<usize> = (0..draws.len()).collect();
+        order.sort_by(|&a, &b| {
+            let (ka, kb) = (&sort_keys[a], &sort_keys[b]);
+            (ka.0, ka.1).cmp(&(kb.0, kb.1)).then(ka.2.total_cmp(&kb.2)).then(ka.3.cmp(&kb.3))
+        });
+        let mut slots: Vec<Option<Draw>> = draws.into_iter().map(Some).collect();
+        draws = order.into_iter().filter_map(|i| slots[i].take()).collect();
+    }
     if let Some(problem) = problem {
         return Err(RenderError::Unsupported(problem));
     }
@@ -144,4 +191,19 @@ pub fn prepare<'s>(scene: &'s Scene, size: [u32; 2]) -> Result<Prepared<'s>, Ren
         materials,
         draws,
     })
+}
+
+/// three.js `computeBoundingSphere`'s centre: the centre of the bounding box, in f64.
+fn bounding_center(mesh: &Mesh) -> DVec3 {
+    let mut min = DVec3::splat(f64::INFINITY);
+    let mut max = DVec3::splat(f64::NEG_INFINITY);
+    for p in &mesh.positions {
+        min = min.min(p.as_dvec3());
+        max = max.max(p.as_dvec3());
+    }
+    if mesh.positions.is_empty() {
+        DVec3::ZERO
+    } else {
+        (min + max) * 0.5
+    }
 }

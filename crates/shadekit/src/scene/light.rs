@@ -35,8 +35,9 @@ pub enum LightKind {
     Spot {
         position: DVec3,
         target: DVec3,
-        /// Half-angle of the cone, degrees, in (0, 90].
-        angle: f32,
+        /// Half-angle of the cone, **radians** (three.js's unit), in (0, π/2]. Native files give
+        /// degrees; their loader converts.
+        angle: f64,
         penumbra: f32,
         distance: f32,
         decay: f32,

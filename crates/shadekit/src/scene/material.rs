@@ -46,6 +46,8 @@ pub struct Material {
     pub ks: f32,
     pub roughness: f32,
     pub metalness: f32,
+    /// three.js `material.visible`: an invisible material draws nothing.
+    pub visible: bool,
 }
 
 impl Material {
@@ -69,6 +71,7 @@ impl Material {
             ks: 1.0,
             roughness: 1.0,
             metalness: 0.0,
+            visible: true,
         }
     }
 

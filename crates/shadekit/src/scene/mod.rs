@@ -54,12 +54,13 @@ pub struct Scene {
     pub materials: Vec<Material>,
     /// Meshes referenced by index from [`Node::geometry`].
     pub geometries: Vec<Mesh>,
-    /// Root nodes, drawn in depth-first order.
+    /// Root nodes.
     pub objects: Vec<Node>,
+    pub draw_order: DrawOrder,
 }
 
 /// A node of the object tree.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct Node {
     pub name: Option<String>,
     /// Local transform relative to the parent (T·R·S).
@@ -68,7 +69,33 @@ pub struct Node {
     pub geometry: Option<usize>,
     /// Index into [`Scene::materials`].
     pub material: usize,
+    /// three.js multi-material: when not empty, each geometry group draws with
+    /// `group_materials[group.material_index]` (a group whose index has no material is not
+    /// drawn), and [`Node::material`] is unused.
+    pub group_materials: Vec<usize>,
+    /// three.js `renderOrder`: the first key of the opaque sort ([`DrawOrder::ThreeJs`]).
+    pub render_order: i32,
     pub children: Vec<Node>,
+}
+
+/// The order opaque draws are rasterized in, which decides depth ties (LessEqual: the later
+/// draw wins; DESIGN.md §4).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum DrawOrder {
+    /// Depth-first file order (native scenes).
+    #[default]
+    FileOrder,
+    /// three.js's opaque sort: renderOrder, then material (index in [`Scene::materials`], which
+    /// three.js JSON loaders fill in file order, as three.js assigns material ids), then the
+    /// clip-space z of the geometry's bounding-sphere centre (front to back), then tree order.
+    ThreeJs,
+}
+
+impl Node {
+    /// A node drawing `geometry` with `material` at `matrix`.
+    pub fn mesh(geometry: usize, material: usize, matrix: DMat4) -> Self {
+        Node { matrix, geometry: Some(geometry), material, ..Default::default() }
+    }
 }
 
 impl Scene {
@@ -85,6 +112,7 @@ impl Scene {
             materials: Vec::new(),
             geometries: Vec::new(),
             objects: Vec::new(),
+            draw_order: DrawOrder::FileOrder,
         }
     }
 

@@ -150,7 +150,7 @@ impl LightSet {
                     falloff: falloff(*distance, *decay, *attenuation),
                 }),
                 LightKind::Spot { position, target, angle, penumbra, distance, decay, attenuation } => {
-                    let angle = (*angle as f64).to_radians();
+                    let angle = *angle;
                     set.spots.push(SpotLight {
                         color,
                         position: to_point(*position),

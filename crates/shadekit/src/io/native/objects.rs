@@ -74,7 +74,7 @@ fn parse_node(at: &At, depth: usize, ctx: &mut Ctx, mats: &mut Materials, geomet
         Some(c) => parse_list(&c, depth + 1, ctx, mats, geometries)?,
         None => Vec::new(),
     };
-    Ok(Node { name, matrix, geometry, material, children })
+    Ok(Node { name, matrix, geometry, material, children, ..Default::default() })
 }
 
 /// `position`, `rotation` (degrees, XYZ) and `scale` (a number or a triple) as T·R·S.

@@ -200,8 +200,9 @@ fn parse_light(at: &At) -> Res<Light> {
         }
         _ => {
             let (position, target) = position_target(&o)?;
-            let angle =
-                o.opt("angle", |at| at.f32_where(|v| v > 0.0 && v <= 90.0, "in (0, 90] degrees"))?.unwrap_or(60.0);
+            let degrees =
+                o.opt("angle", |at| at.f64_where(|v| v > 0.0 && v <= 90.0, "in (0, 90] degrees"))?.unwrap_or(60.0);
+            let angle = degrees / 180.0 * std::f64::consts::PI;
             let penumbra =
                 o.opt("penumbra", |at| at.f32_where(|v| (0.0..=1.0).contains(&v), "in [0, 1]"))?.unwrap_or(0.0);
             let (distance, decay, attenuation) = falloff(&o)?;
