@@ -133,7 +133,7 @@ fn design_example_scene_parses_with_its_values() {
         LightKind::Spot {
             position: DVec3::new(0.0, 4.0, 0.0),
             target: DVec3::ZERO,
-            angle: 30.0,
+            angle: std::f64::consts::PI / 6.0, // 30° (30/180·π is exactly π/6 in f64)
             penumbra: 0.2,
             distance: 0.0,
             decay: 2.0,
@@ -258,7 +258,7 @@ fn light_defaults() {
         LightKind::Spot {
             position: DVec3::Y,
             target: DVec3::ZERO,
-            angle: 60.0,
+            angle: 60.0 / 180.0 * std::f64::consts::PI,
             penumbra: 0.0,
             distance: 0.0,
             decay: 2.0,
