@@ -23,7 +23,7 @@ pub enum Command {
 
 #[derive(Args)]
 pub struct RenderArgs {
-    /// Scene file (native JSON).
+    /// Scene file (native JSON, or three.js JSON from `scene.toJSON()`).
     pub input: PathBuf,
     /// Output PNG (8-bit sRGB).
     #[arg(short, long)]
@@ -31,6 +31,10 @@ pub struct RenderArgs {
     /// Image size WxH, overriding the scene's.
     #[arg(long, value_parser = parse_size)]
     pub size: Option<[u32; 2]>,
+    /// three.js JSON scenes: the name of the camera to view from (default: the first camera in
+    /// the tree).
+    #[arg(long, value_name = "NAME")]
+    pub camera: Option<String>,
     /// Lighting model, overriding the scene's.
     #[arg(long, value_enum)]
     pub model: Option<ModelArg>,

@@ -1,17 +1,17 @@
 //! The `shadekit` command line: `render` a scene to PNG (and AOVs, EXR), `info` about a scene.
 //!
 //! Exit codes: 0 success; 2 bad input or usage (one line on stderr naming the file and the
-//! place); 1 any other failure. Every output file is written to a temporary name and renamed,
-//! so a failure never leaves a half-written file behind.
+//! place); 1 any other failure. What a loader ignored is printed on stderr as `warning: ...`
+//! lines, one per item; warnings never change the exit code. Every output file is written to a
+//! temporary name and renamed, so a failure never leaves a half-written file behind.
 
 mod args;
 
 use args::{Cli, Command, InfoArgs, RenderArgs};
 use clap::Parser;
 use shadekit::image::{write_png, Aov};
-use shadekit::io::{load, Limits};
+use shadekit::io::{load_with, Limits, LoadOptions, Loaded};
 use shadekit::render::{RenderError, RenderOptions, Renderer};
-use shadekit::scene::Scene;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -59,8 +59,13 @@ fn main() -> ExitCode {
     }
 }
 
-fn load_scene(input: &Path, limits: &Limits) -> Result<Scene, Failure> {
-    load(input, limits).map_err(|e| Failure::BadInput(e.to_string()))
+/// Loads `input` and prints the loader's warnings.
+fn load_scene(input: &Path, options: &LoadOptions) -> Result<Loaded, Failure> {
+    let loaded = load_with(input, options).map_err(|e| Failure::BadInput(e.to_string()))?;
+    for warning in &loaded.warnings {
+        eprintln!("warning: {warning}");
+    }
+    Ok(loaded)
 }
 
 fn run_render(args: RenderArgs) -> Result<(), Failure> {
@@ -68,7 +73,8 @@ fn run_render(args: RenderArgs) -> Result<(), Failure> {
     if let Some([w, h]) = args.size {
         limits.check_image_size(w as u64, h as u64).map_err(|e| Failure::BadInput(format!("--size {w}x{h}: {e}")))?;
     }
-    let mut scene = load_scene(&args.input, &limits)?;
+    let options = LoadOptions { limits, camera: args.camera.clone() };
+    let mut scene = load_scene(&args.input, &options)?.scene;
     if let Some(model) = args.model {
         scene.model = model.into();
     }
@@ -107,7 +113,8 @@ fn aov_path(output: &Path, aov: Aov) -> PathBuf {
 }
 
 fn run_info(args: InfoArgs) -> Result<(), Failure> {
-    let scene = load_scene(&args.input, &Limits::default())?;
+    let loaded = load_scene(&args.input, &LoadOptions::new(Limits::default()))?;
+    let scene = &loaded.scene;
     let (mut objects, mut meshes, mut triangles, mut vertices) = (0usize, 0usize, 0u64, 0u64);
     scene.visit(|node, _| {
         objects += 1;
@@ -131,6 +138,14 @@ fn run_info(args: InfoArgs) -> Result<(), Failure> {
             .map(|c| if c.is_orthographic() { "OrthographicCamera" } else { "PerspectiveCamera" })
             .unwrap_or("automatic")
     );
+    if !loaded.cameras.is_empty() {
+        println!("cameras:   {} (* = used; pick another with render --camera NAME)", loaded.cameras.len());
+        for c in &loaded.cameras {
+            let mark = if c.selected { "*" } else { " " };
+            let name = c.name.as_deref().map_or_else(|| "(unnamed)".to_string(), |n| format!("\"{n}\""));
+            println!("  {mark} {name} {} at {}", c.kind, c.pointer);
+        }
+    }
     println!("objects:   {objects} ({meshes} meshes)");
     println!("triangles: {triangles}");
     println!("vertices:  {vertices}");
@@ -140,7 +155,9 @@ fn run_info(args: InfoArgs) -> Result<(), Failure> {
     }
     println!("materials: {}", scene.materials.len());
     for m in &scene.materials {
-        println!("  {} {:?}", m.name.as_deref().unwrap_or("(inline)"), m.kind);
+        let three_js = scene.draw_order == shadekit::scene::DrawOrder::ThreeJs;
+        let unnamed = if three_js { "(unnamed)" } else { "(inline)" };
+        println!("  {} {:?}", m.name.as_deref().unwrap_or(unnamed), m.kind);
     }
     Ok(())
 }

@@ -888,8 +888,10 @@ fn load_dispatches_on_extension_and_content() {
     assert!(load(&dir.write("noext", EXAMPLE.as_bytes()), &limits).is_ok());
 
     let three = dir.write("three.json", br#"{ "metadata": { "version": 4.6, "type": "Object" }, "object": {} }"#);
+    // metadata.type "Object" goes to the three.js JSON loader (tests/threejs_loader.rs).
     let e = load(&three, &limits).unwrap_err();
-    assert!(e.to_string().ends_with("three.js JSON scenes are not supported yet"), "{e}");
+    assert_eq!(e.pointer(), Some("/object"), "{e}");
+    assert!(e.to_string().contains("missing required field \"type\""), "{e}");
     for (name, what) in [("m.gltf", "glTF"), ("m.glb", "glTF"), ("m.obj", "OBJ")] {
         let e = load(&dir.write(name, b"whatever"), &limits).unwrap_err();
         assert!(e.to_string().contains(what) && e.to_string().contains("not supported yet"), "{e}");

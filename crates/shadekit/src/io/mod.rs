@@ -1,17 +1,24 @@
 //! Loaders: the only code that reads bytes from outside and turns them into a [`Scene`].
 //!
-//! [`load`] reads a file (size-checked against [`Limits::max_input_bytes`] before it is read)
-//! and picks the loader from the extension, or from the content when the extension says
-//! nothing: native JSON scenes (DESIGN.md §4) now; three.js JSON, glTF/GLB and OBJ are
-//! recognised and refused with a clear "not supported yet" error until their loaders land.
-//! Everything a loader returns is validated (finite numbers, indices in range, references
-//! resolved, limits respected), and every failure is a [`LoadError`] naming the file and the
-//! place. No input makes this code panic.
+//! [`load`] (and [`load_with`], which also takes a camera choice and returns warnings) reads a
+//! file (size-checked against [`Limits::max_input_bytes`] before it is read) and picks the loader
+//! from the extension, or from the content when the extension says nothing: `.json` files are
+//! native scenes (DESIGN.md §4) or, when `metadata.type` is `"Object"`, three.js JSON scenes
+//! (`Object3D.toJSON()`; the doc of `io/threejs` lists how every field is treated); glTF/GLB and
+//! OBJ are recognised and refused with a clear "not supported yet" error until their loaders
+//! land. Both JSON loaders walk the parsed document with the pointer-tracking reader of
+//! `io/json_reader.rs`. Everything a loader returns is validated (finite numbers, indices in
+//! range, references resolved, limits respected), and every failure is a [`LoadError`] naming the
+//! file and the place; a warning (something ignored) is one line in the same
+//! `FILE: at /pointer: message` form. No input makes this code panic.
 
 pub mod error;
+pub(crate) mod json_reader;
 pub mod limits;
 mod native;
 pub mod paths;
+pub(crate) mod primitives;
+mod threejs;
 
 pub use error::LoadError;
 pub use limits::Limits;
@@ -30,8 +37,51 @@ enum Format {
     Obj,
 }
 
+/// How to load: the limits, and (three.js JSON scenes) which camera to view from.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct LoadOptions {
+    pub limits: Limits,
+    /// The `name` of the camera to use; `None`: the first camera in the tree (depth-first,
+    /// pre-order). Only three.js JSON scenes have several; for other files it is an error.
+    pub camera: Option<String>,
+}
+
+impl LoadOptions {
+    pub fn new(limits: Limits) -> Self {
+        LoadOptions { limits, camera: None }
+    }
+}
+
+/// A loaded scene and what the loader ignored.
+#[derive(Clone, Debug)]
+pub struct Loaded {
+    pub scene: Scene,
+    /// One line each, `FILE: at /json/pointer: what was ignored and why`.
+    pub warnings: Vec<String>,
+    /// The cameras of a three.js scene, in tree order (empty for other files).
+    pub cameras: Vec<CameraInfo>,
+}
+
+/// A camera of a three.js scene.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CameraInfo {
+    pub name: Option<String>,
+    /// `PerspectiveCamera` or `OrthographicCamera`.
+    pub kind: String,
+    /// Its JSON pointer.
+    pub pointer: String,
+    /// The one the scene views from.
+    pub selected: bool,
+}
+
 /// Loads a scene or model file.
 pub fn load(path: &Path, limits: &Limits) -> Result<Scene, LoadError> {
+    load_with(path, &LoadOptions::new(*limits)).map(|l| l.scene)
+}
+
+/// Loads a scene or model file with `options`, returning the loader's warnings too.
+pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Loaded, LoadError> {
+    let limits = &options.limits;
     let bytes = read_limited(path, limits)?;
     let format = match extension(path).as_deref() {
         Some("json") => Format::Json,
@@ -60,11 +110,48 @@ pub fn load(path: &Path, limits: &Limits) -> Result<Scene, LoadError> {
             })?;
             let value = parse_json(&text, path)?;
             if is_three_js_object(&value) {
-                return Err(unsupported("three.js JSON scenes"));
+                return threejs_from_value(&value, path, options);
             }
-            native_from_value(&value, path, limits)
+            if let Some(name) = &options.camera {
+                return Err(LoadError::File {
+                    file: path.to_path_buf(),
+                    message: format!(
+                        "cannot choose camera \"{name}\": a native scene has one camera (choosing one by name is for three.js JSON scenes)"
+                    ),
+                });
+            }
+            native_from_value(&value, path, limits).map(|scene| Loaded {
+                scene,
+                warnings: Vec::new(),
+                cameras: Vec::new(),
+            })
         }
     }
+}
+
+/// Parses a three.js JSON scene (`Object3D.toJSON()`) from text; `file` names it in errors and
+/// warnings.
+pub fn parse_threejs(text: &str, file: &Path, options: &LoadOptions) -> Result<Loaded, LoadError> {
+    options
+        .limits
+        .check_input_bytes(text.len() as u64)
+        .map_err(|message| LoadError::File { file: file.to_path_buf(), message })?;
+    let value = parse_json(text, file)?;
+    threejs_from_value(&value, file, options)
+}
+
+fn threejs_from_value(value: &Value, file: &Path, options: &LoadOptions) -> Result<Loaded, LoadError> {
+    let parsed = threejs::parse(value, options).map_err(|e| LoadError::Invalid {
+        file: file.to_path_buf(),
+        pointer: e.pointer,
+        message: e.message,
+    })?;
+    let warnings = parsed
+        .warnings
+        .into_iter()
+        .map(|w| LoadError::Invalid { file: file.to_path_buf(), pointer: w.pointer, message: w.message }.to_string())
+        .collect();
+    Ok(Loaded { scene: parsed.scene, warnings, cameras: parsed.cameras })
 }
 
 /// Parses a native JSON scene (DESIGN.md §4) from text; `file` names it in errors and anchors

@@ -3,21 +3,19 @@
 //!
 //! Sizes are checked before memory is spent: a primitive's `counts()` and an inline mesh's array
 //! lengths go against the scene's running vertex and triangle totals ([`Limits`]) before the mesh
-//! is built or its arrays converted. Segment counts are floored as three.js floors them; counts
-//! that make three.js divide by zero (0 segments of a box, plane, cylinder or torus knot) are
-//! refused with the field's name rather than producing NaN vertices. Angles are degrees in the
-//! file and radians in the parameter structs. Every mesh is validated ([`Mesh::validate`]) before
+//! is built or its arrays converted. The primitives' parameters are read by
+//! `io/primitives.rs`, shared with the three.js loader (segment counts floored,
+//! counts that would divide by zero refused); angles are degrees in the file and radians in the
+//! parameter structs. Every mesh is validated ([`Mesh::validate`]) before
 //! it enters the scene, so the renderer can index without checks.
 //!
 //! [`Limits`]: crate::io::Limits
 
-use super::reader::{flat_f32, flat_u32, At, Obj, Res};
-use super::{deg_to_rad, Ctx};
-use crate::geometry::{
-    compute_vertex_normals, BoxGeometry, CylinderGeometry, IcosahedronGeometry, Mesh, PlaneGeometry, SphereGeometry,
-    TorusKnotGeometry,
-};
+use super::Ctx;
+use crate::geometry::{compute_vertex_normals, Mesh};
+use crate::io::json_reader::{flat_f32, flat_u32, At, Obj, Res};
 use crate::io::paths::resolve_in_scene_folder;
+use crate::io::primitives::{self, AngleUnit, Totals};
 use glam::{Vec2, Vec3};
 
 const TYPES: &[&str] = &[
@@ -39,7 +37,9 @@ pub(super) fn parse_geometry(at: &At, ctx: &mut Ctx) -> Res<Mesh> {
         "BufferGeometry" => buffer_geometry(&o, ctx)?,
         "file" => return Err(model_file(&o, ctx)),
         _ => {
-            let params = primitive(kind, &o)?;
+            let keys = primitives::keys(kind).unwrap_or(&["type"]);
+            o.only(keys)?;
+            let params = primitives::parse(kind, &o, AngleUnit::Degrees)?;
             let (vertices, triangles) = params.counts();
             reserve(at, ctx, vertices, triangles)?;
             params.build()
@@ -51,177 +51,15 @@ pub(super) fn parse_geometry(at: &At, ctx: &mut Ctx) -> Res<Mesh> {
 
 /// Adds a mesh's counts to the scene's totals, or reports the limit it would pass.
 fn reserve(at: &At, ctx: &mut Ctx, vertices: u64, triangles: u64) -> Res<()> {
-    let total_v = ctx.vertices.saturating_add(vertices);
-    let total_t = ctx.triangles.saturating_add(triangles);
-    if total_v > ctx.limits.max_vertices {
-        return Err(at.err(format!(
-            "this geometry has {vertices} vertices, which brings the scene to {total_v}, over the limit of {}",
-            ctx.limits.max_vertices
-        )));
-    }
-    if total_t > ctx.limits.max_triangles {
-        return Err(at.err(format!(
-            "this geometry has {triangles} triangles, which brings the scene to {total_t}, over the limit of {}",
-            ctx.limits.max_triangles
-        )));
-    }
-    ctx.vertices = total_v;
-    ctx.triangles = total_t;
+    let mut totals = Totals { vertices: ctx.vertices, triangles: ctx.triangles };
+    primitives::reserve(at, ctx.limits, &mut totals, vertices, triangles)?;
+    ctx.vertices = totals.vertices;
+    ctx.triangles = totals.triangles;
     Ok(())
 }
 
-/// The parameters of one primitive generator.
-enum Primitive {
-    Sphere(SphereGeometry),
-    Box(BoxGeometry),
-    Plane(PlaneGeometry),
-    Cylinder(CylinderGeometry),
-    TorusKnot(TorusKnotGeometry),
-    Icosahedron(IcosahedronGeometry),
-}
-
-impl Primitive {
-    fn counts(&self) -> (u64, u64) {
-        match self {
-            Primitive::Sphere(g) => g.counts(),
-            Primitive::Box(g) => g.counts(),
-            Primitive::Plane(g) => g.counts(),
-            Primitive::Cylinder(g) => g.counts(),
-            Primitive::TorusKnot(g) => g.counts(),
-            Primitive::Icosahedron(g) => g.counts(),
-        }
-    }
-
-    fn build(&self) -> Mesh {
-        match self {
-            Primitive::Sphere(g) => g.build(),
-            Primitive::Box(g) => g.build(),
-            Primitive::Plane(g) => g.build(),
-            Primitive::Cylinder(g) => g.build(),
-            Primitive::TorusKnot(g) => g.build(),
-            Primitive::Icosahedron(g) => g.build(),
-        }
-    }
-}
-
-/// A segment count (floored); `min` is the smallest count three.js builds a valid mesh from.
-fn segments(o: &Obj, key: &str, default: u32, min: u32) -> Res<u32> {
-    match o.get(key) {
-        None => Ok(default),
-        Some(at) => {
-            let n = at.segments()?;
-            if n < min {
-                return Err(at.err(format!("must be at least {min} (after rounding down), found {n}")));
-            }
-            Ok(n)
-        }
-    }
-}
-
-/// An angle in degrees, returned in radians.
-fn angle(o: &Obj, key: &str, default_radians: f64) -> Res<f64> {
-    Ok(o.opt(key, At::f64)?.map(deg_to_rad).unwrap_or(default_radians))
-}
-
-fn primitive(kind: &str, o: &Obj) -> Res<Primitive> {
-    Ok(match kind {
-        "SphereGeometry" => {
-            o.only(&[
-                "type",
-                "radius",
-                "widthSegments",
-                "heightSegments",
-                "phiStart",
-                "phiLength",
-                "thetaStart",
-                "thetaLength",
-            ])?;
-            let d = SphereGeometry::default();
-            Primitive::Sphere(SphereGeometry {
-                radius: o.f64_or("radius", d.radius)?,
-                width_segments: segments(o, "widthSegments", d.width_segments, 0)?,
-                height_segments: segments(o, "heightSegments", d.height_segments, 0)?,
-                phi_start: angle(o, "phiStart", d.phi_start)?,
-                phi_length: angle(o, "phiLength", d.phi_length)?,
-                theta_start: angle(o, "thetaStart", d.theta_start)?,
-                theta_length: angle(o, "thetaLength", d.theta_length)?,
-            })
-        }
-        "BoxGeometry" => {
-            o.only(&["type", "width", "height", "depth", "widthSegments", "heightSegments", "depthSegments"])?;
-            let d = BoxGeometry::default();
-            Primitive::Box(BoxGeometry {
-                width: o.f64_or("width", d.width)?,
-                height: o.f64_or("height", d.height)?,
-                depth: o.f64_or("depth", d.depth)?,
-                width_segments: segments(o, "widthSegments", d.width_segments, 1)?,
-                height_segments: segments(o, "heightSegments", d.height_segments, 1)?,
-                depth_segments: segments(o, "depthSegments", d.depth_segments, 1)?,
-            })
-        }
-        "PlaneGeometry" => {
-            o.only(&["type", "width", "height", "widthSegments", "heightSegments"])?;
-            let d = PlaneGeometry::default();
-            Primitive::Plane(PlaneGeometry {
-                width: o.f64_or("width", d.width)?,
-                height: o.f64_or("height", d.height)?,
-                width_segments: segments(o, "widthSegments", d.width_segments, 1)?,
-                height_segments: segments(o, "heightSegments", d.height_segments, 1)?,
-            })
-        }
-        "CylinderGeometry" => {
-            o.only(&[
-                "type",
-                "radiusTop",
-                "radiusBottom",
-                "height",
-                "radialSegments",
-                "heightSegments",
-                "openEnded",
-                "thetaStart",
-                "thetaLength",
-            ])?;
-            let d = CylinderGeometry::default();
-            Primitive::Cylinder(CylinderGeometry {
-                radius_top: o.f64_or("radiusTop", d.radius_top)?,
-                radius_bottom: o.f64_or("radiusBottom", d.radius_bottom)?,
-                height: o.f64_or("height", d.height)?,
-                radial_segments: segments(o, "radialSegments", d.radial_segments, 1)?,
-                height_segments: segments(o, "heightSegments", d.height_segments, 1)?,
-                open_ended: o.bool_or("openEnded", d.open_ended)?,
-                theta_start: angle(o, "thetaStart", d.theta_start)?,
-                theta_length: angle(o, "thetaLength", d.theta_length)?,
-            })
-        }
-        "TorusKnotGeometry" => {
-            o.only(&["type", "radius", "tube", "tubularSegments", "radialSegments", "p", "q"])?;
-            let d = TorusKnotGeometry::default();
-            let p = o.f64_or("p", d.p)?;
-            if p == 0.0 {
-                return Err(o.req("p")?.err("p must not be 0 (the curve divides by it)"));
-            }
-            Primitive::TorusKnot(TorusKnotGeometry {
-                radius: o.f64_or("radius", d.radius)?,
-                tube: o.f64_or("tube", d.tube)?,
-                tubular_segments: segments(o, "tubularSegments", d.tubular_segments, 1)?,
-                radial_segments: segments(o, "radialSegments", d.radial_segments, 1)?,
-                p,
-                q: o.f64_or("q", d.q)?,
-            })
-        }
-        _ => {
-            o.only(&["type", "radius", "detail"])?;
-            let d = IcosahedronGeometry::default();
-            Primitive::Icosahedron(IcosahedronGeometry {
-                radius: o.f64_or("radius", d.radius)?,
-                detail: segments(o, "detail", d.detail, 0)?,
-            })
-        }
-    })
-}
-
 /// `{"type": "file", "path": ...}`: the path policy first, then "not supported yet".
-fn model_file(o: &Obj, ctx: &Ctx) -> super::reader::Invalid {
+fn model_file(o: &Obj, ctx: &Ctx) -> crate::io::json_reader::Invalid {
     let inner = || -> Res<()> {
         o.only(&["type", "path"])?;
         let at = o.req("path")?;

@@ -8,8 +8,8 @@
 //!
 //! [`Scene::materials`]: crate::scene::Scene::materials
 
-use super::reader::{escape_token, type_name as json_type, At, Res};
 use crate::color::Rgb;
+use crate::io::json_reader::{escape_token, type_name as json_type, At, Res};
 use crate::scene::{Material, MaterialKind, Shading, Side};
 use std::collections::HashMap;
 

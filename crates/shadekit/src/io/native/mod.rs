@@ -1,21 +1,20 @@
 //! The native JSON scene format of DESIGN.md §4: a parsed `serde_json::Value` → [`Scene`].
 //!
-//! Split by topic: [`reader`] is the strict, pointer-tracking accessor layer; `scene` reads the
+//! Split by topic, on top of the strict, pointer-tracking accessor layer of
+//! `io/json_reader.rs` (shared with the three.js loader): `scene` reads the
 //! top level, the camera and the lights; `materials`, `geometry` and `objects` read their parts.
 //! All of them share one [`Ctx`] that carries the file (for the path policy) and the running
 //! totals that the [`Limits`] bound (vertices, triangles, nodes), so every size is checked before
 //! the memory for it is allocated.
-
-pub(crate) mod reader;
 
 mod geometry;
 mod materials;
 mod objects;
 mod scene;
 
+use crate::io::json_reader::{At, Res};
 use crate::io::Limits;
 use crate::scene::Scene;
-use reader::{At, Res};
 use serde_json::Value;
 use std::path::Path;
 

@@ -10,11 +10,12 @@
 
 use super::geometry::parse_geometry;
 use super::materials::Materials;
-use super::reader::{At, Obj, Res};
 use super::{deg_to_rad, Ctx};
 use crate::geometry::Mesh;
+use crate::io::json_reader::{At, Obj, Res};
+use crate::io::threejs::transform;
 use crate::scene::Node;
-use glam::{DMat4, DVec3, DVec4};
+use glam::{DMat4, DVec3};
 
 const OBJECT_KEYS: &[&str] = &["name", "geometry", "material", "position", "rotation", "scale", "children"];
 
@@ -90,7 +91,7 @@ fn local_matrix(o: &Obj) -> Res<DMat4> {
                 other => {
                     return Err(at.err(format!(
                         "expected a number or an array of 3 numbers, found {}",
-                        super::reader::type_name(other)
+                        crate::io::json_reader::type_name(other)
                     )))
                 }
             };
@@ -107,27 +108,11 @@ fn local_matrix(o: &Obj) -> Res<DMat4> {
     Ok(matrix)
 }
 
-/// three.js `Quaternion.setFromEuler(order XYZ)` followed by `Matrix4.compose`.
+/// three.js `Quaternion.setFromEuler(order XYZ)` followed by `Matrix4.compose` (the same code
+/// the three.js JSON loader composes with, so the two formats agree to the bit).
 fn compose(position: DVec3, rotation_degrees: DVec3, scale: DVec3) -> DMat4 {
     let (x, y, z) = (deg_to_rad(rotation_degrees.x), deg_to_rad(rotation_degrees.y), deg_to_rad(rotation_degrees.z));
-    let (c1, c2, c3) = ((x / 2.0).cos(), (y / 2.0).cos(), (z / 2.0).cos());
-    let (s1, s2, s3) = ((x / 2.0).sin(), (y / 2.0).sin(), (z / 2.0).sin());
-    let qx = s1 * c2 * c3 + c1 * s2 * s3;
-    let qy = c1 * s2 * c3 - s1 * c2 * s3;
-    let qz = c1 * c2 * s3 + s1 * s2 * c3;
-    let qw = c1 * c2 * c3 - s1 * s2 * s3;
-
-    let (x2, y2, z2) = (qx + qx, qy + qy, qz + qz);
-    let (xx, xy, xz) = (qx * x2, qx * y2, qx * z2);
-    let (yy, yz, zz) = (qy * y2, qy * z2, qz * z2);
-    let (wx, wy, wz) = (qw * x2, qw * y2, qw * z2);
-    let (sx, sy, sz) = (scale.x, scale.y, scale.z);
-    DMat4::from_cols(
-        DVec4::new((1.0 - (yy + zz)) * sx, (xy + wz) * sx, (xz - wy) * sx, 0.0),
-        DVec4::new((xy - wz) * sy, (1.0 - (xx + zz)) * sy, (yz + wx) * sy, 0.0),
-        DVec4::new((xz + wy) * sz, (yz - wx) * sz, (1.0 - (xx + yy)) * sz, 0.0),
-        DVec4::new(position.x, position.y, position.z, 1.0),
-    )
+    transform::compose(position, transform::quaternion_from_euler(x, y, z, "XYZ"), scale)
 }
 
 #[cfg(test)]

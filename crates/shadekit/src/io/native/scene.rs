@@ -8,9 +8,9 @@
 
 use super::materials::{self, Materials};
 use super::objects;
-use super::reader::{At, Obj, Res};
 use super::Ctx;
 use crate::color::Rgb;
+use crate::io::json_reader::{At, Obj, Res};
 use crate::scene::{look_at_matrix, Camera, Light, LightKind, LightingModel, Projection, Scene, ToneMapping};
 use glam::{DMat4, DVec3};
 

@@ -3,10 +3,11 @@
 //! The scene file is parsed into a `Value` first (so syntax errors keep their line and column),
 //! then walked with [`At`] (a value plus its RFC 6901 JSON pointer) and [`Obj`] (an object plus
 //! its pointer). Every accessor checks the JSON type ("expected a number, found a string"), that
-//! numbers are finite (also after narrowing to f32), and the value's range; every object is
-//! checked against the keys its kind allows, so a typo is an error that names the key instead of
-//! a silently ignored field. Errors are [`Invalid`] (pointer + message); the caller attaches the
-//! file name. Nothing here panics on any input.
+//! numbers are finite (also after narrowing to f32), and the value's range; [`Obj::only`] checks an
+//! object against the keys its kind allows, so a typo is an error that names the key instead of
+//! a silently ignored field (the native loader's policy; the three.js loader warns about unknown
+//! keys instead, as three.js ignores them). Errors are [`Invalid`] (pointer + message); the
+//! caller attaches the file name. Shared by both JSON loaders. Nothing here panics on any input.
 
 use crate::color::{parse_hex, Rgb};
 use glam::DVec3;
