@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# Every test of the project: formatting, lints, then the whole Rust workspace (unit tests,
-# integration tests, golden images, CLI tests). .ci/run runs this after installing what it needs.
+# Every test of the project: formatting, lints, the Rust workspace (unit, integration, golden
+# images, CLI), the parity harness's own tests, and the three.js parity suite.
+# .ci/run runs exactly this. Missing test dependencies are installed first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash scripts/install-test-deps.sh
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
 cargo test --workspace --locked
+(cd parity && node --test test/)
+parity/run

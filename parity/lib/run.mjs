@@ -107,7 +107,7 @@ function shadekitBinary(o) {
   const bin = path.join(target, 'release', 'shadekit');
   if (o.build) {
     log('building shadekit: cargo build --release -p shadekit-cli');
-    const r = spawnSync('cargo', ['build', '--release', '-p', 'shadekit-cli'], { cwd: REPO, stdio: ['ignore', 'inherit', 'inherit'] });
+    const r = spawnSync('cargo', ['build', '--release', '--locked', '-p', 'shadekit-cli'], { cwd: REPO, stdio: ['ignore', 'inherit', 'inherit'] });
     if (r.error) throw new Error(`cargo build failed to start: ${r.error.message}`);
     if (r.status !== 0) throw new Error(`cargo build --release -p shadekit-cli exited ${r.status}`);
   }
