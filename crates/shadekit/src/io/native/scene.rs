@@ -11,6 +11,7 @@ use super::objects;
 use super::Ctx;
 use crate::color::Rgb;
 use crate::io::json_reader::{At, Obj, Res};
+use crate::io::threejs::transform;
 use crate::scene::{look_at_matrix, Camera, Light, LightKind, LightingModel, Projection, Scene, ToneMapping};
 use glam::{DMat4, DVec3};
 
@@ -132,7 +133,11 @@ fn parse_camera(at: &At) -> Res<Camera> {
             if target == position {
                 return Err(at.err("lookAt must differ from the camera's position"));
             }
-            let m = look_at_matrix(position, target, up);
+            // three.js's Object3D.lookAt for a camera: the look-at rotation becomes the
+            // quaternion, and the matrix is composed from position and quaternion, so a native
+            // camera and a three.js-built one agree to the bit.
+            let rotation = look_at_matrix(position, target, up);
+            let m = transform::compose(position, transform::quaternion_from_rotation_matrix(&rotation), DVec3::ONE);
             if !m.is_finite() {
                 return Err(at.err("the camera orientation from position, up and lookAt is not finite"));
             }

@@ -230,6 +230,11 @@ pub(crate) fn decompose(m: &DMat4) -> (DVec3, DQuat, DVec3, bool) {
     (position, quaternion_from_rotation(&r), DVec3::new(sx, sy, sz), false)
 }
 
+/// three.js `Quaternion.setFromRotationMatrix` of a pure rotation matrix.
+pub(crate) fn quaternion_from_rotation_matrix(m: &DMat4) -> DQuat {
+    quaternion_from_rotation(&m.to_cols_array())
+}
+
 /// three.js `Quaternion.setFromRotationMatrix` (elements column-major).
 fn quaternion_from_rotation(te: &[f64; 16]) -> DQuat {
     let (m11, m12, m13) = (te[0], te[4], te[8]);
