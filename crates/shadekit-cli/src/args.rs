@@ -19,6 +19,33 @@ pub enum Command {
     Render(RenderArgs),
     /// Print what a scene contains: objects, triangles, lights, materials.
     Info(InfoArgs),
+    /// Time frames: load and prepare once, render warm-up and timed frames into memory, print
+    /// one JSON line.
+    Bench(BenchArgs),
+}
+
+#[derive(Args)]
+pub struct BenchArgs {
+    /// Scene file.
+    pub input: PathBuf,
+    /// Image size WxH, overriding the scene's.
+    #[arg(long, value_parser = parse_size)]
+    pub size: Option<[u32; 2]>,
+    /// Timed frames.
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub frames: u32,
+    /// Untimed warm-up frames before them.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(0..=100_000))]
+    pub warmup: u32,
+    /// Render threads (default: all cores).
+    #[arg(long, value_parser = parse_threads)]
+    pub threads: Option<usize>,
+    /// Also write the last frame as a PNG.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Camera name (three.js JSON).
+    #[arg(long)]
+    pub camera: Option<String>,
 }
 
 #[derive(Args)]

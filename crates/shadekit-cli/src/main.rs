@@ -6,6 +6,7 @@
 //! temporary name and renamed, so a failure never leaves a half-written file behind.
 
 mod args;
+mod bench;
 
 use args::{Cli, Command, InfoArgs, RenderArgs};
 use clap::Parser;
@@ -16,7 +17,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// A failure and the exit code it maps to.
-enum Failure {
+pub(crate) enum Failure {
     BadInput(String),
     Other(anyhow::Error),
 }
@@ -45,6 +46,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => run_render(args),
         Command::Info(args) => run_info(args),
+        Command::Bench(args) => bench::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -60,7 +62,7 @@ fn main() -> ExitCode {
 }
 
 /// Loads `input` and prints the loader's warnings.
-fn load_scene(input: &Path, options: &LoadOptions) -> Result<Loaded, Failure> {
+pub(crate) fn load_scene(input: &Path, options: &LoadOptions) -> Result<Loaded, Failure> {
     let loaded = load_with(input, options).map_err(|e| Failure::BadInput(e.to_string()))?;
     for warning in &loaded.warnings {
         eprintln!("warning: {warning}");
