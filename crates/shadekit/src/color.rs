@@ -42,7 +42,8 @@ pub fn quantize_u8(c: f32) -> u8 {
     if !c.is_finite() {
         return 0;
     }
-    (c.clamp(0.0, 1.0) * 255.0 + 0.5).floor() as u8
+    // The value is ≥ 0.5 here, so truncating toward zero is floor (and avoids a libm call).
+    (c.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
 }
 
 /// Parses `#rrggbb` (case-insensitive) into an sRGB-encoded triple in 0–1.

@@ -19,6 +19,7 @@ use crate::raster::tile::{TileVisibility, NO_TRIANGLE};
 use crate::scene::Scene;
 use prepare::Prepared;
 use rayon::prelude::*;
+use resolve::AovValue;
 
 /// How to render.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -67,6 +68,9 @@ struct TileOutput {
     depth: Vec<f32>,
     non_finite: Vec<(u32, u32)>,
 }
+
+/// How many triangle set-ups a tile keeps (round-robin replacement).
+const SHADER_CACHE: usize = 4;
 
 const FLOAT_LAYERS: [(&str, &[&str]); 6] = [
     ("rgb", &["R", "G", "B"]),
@@ -141,6 +145,10 @@ impl<'s> Renderer<'s> {
         };
         let background = p.background_bytes();
         let background_linear = p.background_linear();
+        // The last few triangles' shading set-ups: pixels come in runs of the same triangle,
+        // interleaved at edges.
+        let mut shaders: Vec<pixel::TriangleShader> = Vec::with_capacity(SHADER_CACHE);
+        let mut next_slot = 0;
         for (i, &id) in vis.triangle.iter().enumerate() {
             let px = rect[0] + i as u32 % vis.width;
             let py = rect[1] + i as u32 / vis.width;
@@ -151,7 +159,20 @@ impl<'s> Renderer<'s> {
                 }
                 continue;
             }
-            let sample = p.shade_pixel(pass, id, px, py);
+            let slot = match shaders.iter().position(|s| s.id() == id) {
+                Some(slot) => slot,
+                None if shaders.len() < SHADER_CACHE => {
+                    shaders.push(p.triangle_shader(pass, id));
+                    shaders.len() - 1
+                }
+                None => {
+                    let slot = next_slot;
+                    next_slot = (next_slot + 1) % SHADER_CACHE;
+                    shaders[slot] = p.triangle_shader(pass, id);
+                    slot
+                }
+            };
+            let sample = p.shade_pixel(&shaders[slot], px, py);
             let r = p.resolve(&sample);
             out.color.extend_from_slice(&r.color);
             if !r.finite {
@@ -159,22 +180,10 @@ impl<'s> Renderer<'s> {
                 continue;
             }
             for (aov, pixels) in aovs.iter().zip(out.aovs.iter_mut()) {
-                let rgb = match aov {
-                    Aov::Ambient => r.terms[0],
-                    Aov::Diffuse => r.terms[1],
-                    Aov::Specular => r.terms[2],
-                    Aov::Emissive => r.terms[3],
-                    Aov::Normal => r.normal,
-                    Aov::Washout => r.washout,
-                    Aov::Depth => {
-                        if let Pixels::Gray16(d) = pixels {
-                            d[i] = r.depth16;
-                        }
-                        continue;
-                    }
-                };
-                if let Pixels::Rgb8(d) = pixels {
-                    d[i * 3..i * 3 + 3].copy_from_slice(&rgb);
+                match (p.resolve_aov(*aov, &sample), pixels) {
+                    (AovValue::Rgb(rgb), Pixels::Rgb8(d)) => d[i * 3..i * 3 + 3].copy_from_slice(&rgb),
+                    (AovValue::Gray16(v), Pixels::Gray16(d)) => d[i] = v,
+                    _ => unreachable!("AOV buffers are allocated by kind"),
                 }
             }
             if !out.floats.is_empty() {

@@ -3,11 +3,19 @@
 //! flat = the face normal (textbook: the colour computed once per face); Gouraud = the vertex
 //! components, interpolated perspective-correctly; Phong = the interpolated, renormalised
 //! normal, lit here. Back faces that are drawn use the negated normal (SHADING.md §S).
+//!
+//! Interpolation uses attribute planes: over a triangle, the screen-space barycentrics λₖ are
+//! affine in the pixel position, so `Σ λₖ·(1/wₖ)·aₖ` and `Σ λₖ/wₖ` are planes too, and the
+//! perspective-correct value is their quotient. A [`TriangleShader`] sets the planes up once
+//! per triangle (relative to the triangle's first pixel, to keep f32 precision); each pixel
+//! then costs a few multiply-adds and one division.
 
-use super::geometry_pass::{view_vector, GeometryPass};
-use super::prepare::{Mode, Prepared};
+use super::geometry_pass::{view_vector, FaceData, GeometryPass};
+use super::prepare::{Draw, Mode, Prepared};
+use crate::raster::setup::RasterTriangle;
+use crate::raster::SUBPIXEL_ONE;
 use crate::scene::LightingModel;
-use crate::shading::{shade, Components, SurfacePoint};
+use crate::shading::{shade, Components, SurfaceMaterial, SurfacePoint};
 use glam::Vec3;
 
 /// What shading a pixel produced, before resolve.
@@ -19,25 +27,128 @@ pub struct Sample {
     pub view_depth: f32,
 }
 
+/// `c + dx·x + dy·y` for a scalar or vector attribute, x and y relative to the plane's origin.
+#[derive(Clone, Copy, Default)]
+struct Plane<T> {
+    c: T,
+    dx: T,
+    dy: T,
+}
+
+impl<T> Plane<T>
+where
+    T: Copy + std::ops::Mul<f32, Output = T> + std::ops::Add<Output = T>,
+{
+    /// The plane of `Σ wₖ·aₖ` given the planes of the three weights.
+    fn weighted(w: &[Plane<f32>; 3], a: [T; 3]) -> Self {
+        let sum = |f: fn(&Plane<f32>) -> f32| a[0] * f(&w[0]) + a[1] * f(&w[1]) + a[2] * f(&w[2]);
+        Plane { c: sum(|p| p.c), dx: sum(|p| p.dx), dy: sum(|p| p.dy) }
+    }
+
+    #[inline]
+    fn at(&self, x: f32, y: f32) -> T {
+        self.c + self.dx * x + self.dy * y
+    }
+}
+
+/// A triangle's shading inputs, set up once and evaluated at each of its pixels.
+pub struct TriangleShader<'a> {
+    id: u32,
+    draw: &'a Draw<'a>,
+    material: &'a SurfaceMaterial,
+    face: FaceData,
+    back_facing: bool,
+    origin: (u32, u32),
+    /// `Σ λₖ/wₖ`: the perspective divisor.
+    divisor: Plane<f32>,
+    position: Plane<Vec3>,
+    normal: Option<Plane<Vec3>>,
+    color: Option<Plane<Vec3>>,
+    gouraud: Option<[Plane<Vec3>; 4]>,
+}
+
+impl<'a> TriangleShader<'a> {
+    pub fn id(&self) -> u32 {
+        self.id
+    }
+}
+
+/// The planes of λₖ/wₖ (k = 0, 1, 2) over pixel coordinates relative to `origin`.
+fn weight_planes(t: &RasterTriangle, origin: (u32, u32)) -> [Plane<f32>; 3] {
+    let inv_area = 1.0 / t.area as f64;
+    let cx = origin.0 as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
+    let cy = origin.1 as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
+    std::array::from_fn(|k| {
+        let (a, b) = ((k + 1) % 3, (k + 2) % 3);
+        // E_k = (b.x − a.x)(y − a.y) − (b.y − a.y)(x − a.x): ∂/∂x = −(b.y − a.y), ∂/∂y = b.x − a.x.
+        let ddx = -((t.y[b] - t.y[a]) as f64) * SUBPIXEL_ONE as f64 * inv_area;
+        let ddy = (t.x[b] - t.x[a]) as f64 * SUBPIXEL_ONE as f64 * inv_area;
+        let at_origin = t.edge(k, cx, cy) as f64 * inv_area;
+        let iw = t.inv_w[k] as f64;
+        Plane { c: (at_origin * iw) as f32, dx: (ddx * iw) as f32, dy: (ddy * iw) as f32 }
+    })
+}
+
 impl Prepared<'_> {
-    pub fn shade_pixel(&self, pass: &GeometryPass, triangle_id: u32, px: u32, py: u32) -> Sample {
-        let tri = &pass.triangles[triangle_id as usize];
-        let draw = &self.draws[tri.draw as usize];
-        let verts = &pass.vertices[tri.draw as usize];
-        let (_, b) = tri.interpolation_weights(px, py);
-        let t = draw.first_index + tri.triangle as usize * 3;
-        let idx = [draw.mesh.indices[t], draw.mesh.indices[t + 1], draw.mesh.indices[t + 2]];
-        let w = [b.x, b.y, b.z];
-        let lerp3 = |v: &[Vec3]| v[idx[0] as usize] * w[0] + v[idx[1] as usize] * w[1] + v[idx[2] as usize] * w[2];
-        let position = lerp3(&verts.out.view_position);
-        let sign = if tri.back_facing { -1.0 } else { 1.0 };
-        let face = &pass.faces[triangle_id as usize];
-        let smooth_normal = || verts.out.view_normal.as_ref().map(|n| lerp3(n).normalize_or_zero() * sign);
-        let base_color = || match &verts.base_color {
-            Some(c) => lerp3(c),
-            None => self.materials[draw.material].color,
+    /// Sets up the shading of visible triangle `id`.
+    pub fn triangle_shader<'a>(&'a self, pass: &'a GeometryPass, id: u32) -> TriangleShader<'a> {
+        let t = &pass.triangles[id as usize];
+        let draw = &self.draws[t.draw as usize];
+        let verts = &pass.vertices[t.draw as usize];
+        let first = draw.first_index + t.triangle as usize * 3;
+        let idx = [draw.mesh.indices[first], draw.mesh.indices[first + 1], draw.mesh.indices[first + 2]];
+        let origin = (t.bounds[0], t.bounds[1]);
+        let w = weight_planes(t, origin);
+        let divisor = Plane::weighted(&w, [1.0f32; 3]);
+        // Each raster vertex's value of an attribute of the original triangle.
+        let at_vertices = |attr: &dyn Fn(usize) -> Vec3| {
+            let orig = idx.map(|i| attr(i as usize));
+            t.bary.map(|b| orig[0] * b.x + orig[1] * b.y + orig[2] * b.z)
         };
-        let material = &self.materials[draw.material];
+        let plane = |attr: &dyn Fn(usize) -> Vec3| Plane::weighted(&w, at_vertices(attr));
+        let position = plane(&|i| verts.out.view_position[i]);
+        let normal = verts.out.view_normal.as_ref().map(|n| plane(&|i| n[i]));
+        let color = verts.base_color.as_ref().map(|c| plane(&|i| c[i]));
+        let gouraud = if draw.mode == Mode::Gouraud {
+            let per_vertex = if t.back_facing { &verts.gouraud_back } else { &verts.gouraud_front };
+            let g = per_vertex.as_ref().expect("gouraud results for the drawn side");
+            Some([
+                plane(&|i| g[i].ambient),
+                plane(&|i| g[i].diffuse),
+                plane(&|i| g[i].specular),
+                plane(&|i| g[i].emissive),
+            ])
+        } else {
+            None
+        };
+        TriangleShader {
+            id,
+            draw,
+            material: &self.materials[draw.material],
+            face: pass.faces[id as usize],
+            back_facing: t.back_facing,
+            origin,
+            divisor,
+            position,
+            normal,
+            color,
+            gouraud,
+        }
+    }
+
+    /// Shades pixel (px, py) of the triangle `s` was set up for.
+    pub fn shade_pixel(&self, s: &TriangleShader, px: u32, py: u32) -> Sample {
+        let x = px as f32 - s.origin.0 as f32;
+        let y = py as f32 - s.origin.1 as f32;
+        let inv = 1.0 / s.divisor.at(x, y);
+        let position = s.position.at(x, y) * inv;
+        let sign = if s.back_facing { -1.0 } else { 1.0 };
+        // The divisor is positive, so the normal's direction needs no division.
+        let smooth_normal = || s.normal.map(|n| n.at(x, y).normalize_or_zero() * sign).unwrap_or(s.face.normal);
+        let base_color = || match &s.color {
+            Some(c) => c.at(x, y) * inv,
+            None => s.material.color,
+        };
         let lit = |normal: Vec3| {
             let point = SurfacePoint {
                 position,
@@ -45,21 +156,23 @@ impl Prepared<'_> {
                 view: view_vector(self.orthographic, position),
                 base_color: base_color(),
             };
-            (shade(self.model, material, &self.lights, &point), normal)
+            (shade(self.model, s.material, &self.lights, &point), normal)
         };
-        let (components, normal) = match draw.mode {
-            Mode::Unlit => {
-                (Components { emissive: base_color(), ..Components::ZERO }, smooth_normal().unwrap_or(face.normal))
-            }
-            Mode::Flat if self.model == LightingModel::Textbook => (face.components, face.normal),
-            Mode::Flat => lit(face.normal),
+        let (components, normal) = match s.draw.mode {
+            Mode::Unlit => (Components { emissive: base_color(), ..Components::ZERO }, smooth_normal()),
+            Mode::Flat if self.model == LightingModel::Textbook => (s.face.components, s.face.normal),
+            Mode::Flat => lit(s.face.normal),
             Mode::Gouraud => {
-                let per_vertex = if tri.back_facing { &verts.gouraud_back } else { &verts.gouraud_front };
-                let g = per_vertex.as_ref().expect("gouraud results for the drawn side");
-                let c = Components::blend(&idx.map(|i| g[i as usize]), w);
-                (c, smooth_normal().unwrap_or(face.normal))
+                let g = s.gouraud.as_ref().expect("gouraud planes for a gouraud draw");
+                let c = Components {
+                    ambient: g[0].at(x, y) * inv,
+                    diffuse: g[1].at(x, y) * inv,
+                    specular: g[2].at(x, y) * inv,
+                    emissive: g[3].at(x, y) * inv,
+                };
+                (c, smooth_normal())
             }
-            Mode::Phong => lit(smooth_normal().unwrap_or(face.normal)),
+            Mode::Phong => lit(smooth_normal()),
         };
         Sample { components, normal, view_depth: -position.z }
     }

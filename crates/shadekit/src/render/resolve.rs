@@ -8,20 +8,23 @@
 use super::pixel::Sample;
 use super::prepare::Prepared;
 use crate::color::{linear_to_srgb_rgb, quantize_u8};
+use crate::image::Aov;
 use crate::scene::LightingModel;
 use crate::shading::tonemap::tone_map;
 use glam::Vec3;
 
-/// An output value of one pixel.
+/// The final value of one pixel.
 pub struct Resolved {
     pub color: [u8; 3],
     /// The final colour before encoding (tone mapped, not clipped): the EXR's value.
     pub linear: Vec3,
-    pub terms: [[u8; 3]; 4],
-    pub washout: [u8; 3],
-    pub normal: [u8; 3],
-    pub depth16: u16,
     pub finite: bool,
+}
+
+/// One AOV's value at a pixel.
+pub enum AovValue {
+    Rgb([u8; 3]),
+    Gray16(u16),
 }
 
 fn bytes(c: Vec3) -> [u8; 3] {
@@ -41,22 +44,30 @@ impl Prepared<'_> {
     }
 
     pub fn resolve(&self, s: &Sample) -> Resolved {
-        let c = &s.components;
-        let sum = c.sum();
-        let (linear, encoded) = self.output(sum);
+        let (linear, encoded) = self.output(s.components.sum());
         let finite = encoded.is_finite();
-        let term = |t: Vec3| bytes(self.output(t).1);
-        let over = |v: f32| if v > 1.0 { 255 } else { 0 };
-        let n = s.normal * 0.5 + Vec3::splat(0.5);
-        let depth = ((s.view_depth - self.near) / (self.far - self.near)).clamp(0.0, 1.0);
-        Resolved {
-            color: if finite { bytes(encoded) } else { [0; 3] },
-            linear,
-            terms: [term(c.ambient), term(c.diffuse), term(c.specular), term(c.emissive)],
-            washout: [over(sum.x), over(sum.y), over(sum.z)],
-            normal: bytes(n),
-            depth16: (depth * 65535.0 + 0.5).floor() as u16,
-            finite,
+        Resolved { color: if finite { bytes(encoded) } else { [0; 3] }, linear, finite }
+    }
+
+    /// The value of `aov` at a shaded pixel (only computed when asked for).
+    pub fn resolve_aov(&self, aov: Aov, s: &Sample) -> AovValue {
+        let c = &s.components;
+        let term = |t: Vec3| AovValue::Rgb(bytes(self.output(t).1));
+        match aov {
+            Aov::Ambient => term(c.ambient),
+            Aov::Diffuse => term(c.diffuse),
+            Aov::Specular => term(c.specular),
+            Aov::Emissive => term(c.emissive),
+            Aov::Normal => AovValue::Rgb(bytes(s.normal * 0.5 + Vec3::splat(0.5))),
+            Aov::Washout => {
+                let sum = c.sum();
+                let over = |v: f32| if v > 1.0 { 255 } else { 0 };
+                AovValue::Rgb([over(sum.x), over(sum.y), over(sum.z)])
+            }
+            Aov::Depth => {
+                let depth = ((s.view_depth - self.near) / (self.far - self.near)).clamp(0.0, 1.0);
+                AovValue::Gray16((depth * 65535.0 + 0.5) as u16)
+            }
         }
     }
 
