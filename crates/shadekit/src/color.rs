@@ -46,6 +46,71 @@ pub fn quantize_u8(c: f32) -> u8 {
     (c.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
 }
 
+/// The 8-bit result of the sRGB encode, `quantize_u8(linear_to_srgb(c))`, without a `powf` per
+/// channel: for every byte b the table holds the smallest f32 whose encoded, quantised value
+/// is ≥ b, found once by bisection over f32 bit patterns with the very same functions. The
+/// lookup then returns exactly what the direct computation returns, because the encode is
+/// monotonic; the tests check this exhaustively around every threshold, where a last-bit
+/// wiggle of `powf` could otherwise matter.
+pub struct SrgbBytes {
+    thresholds: [f32; 255],
+    /// The byte at the start of each bucket of 2¹⁶ f32 bit patterns below 1.0, so a lookup
+    /// scans at most a few thresholds.
+    bucket_start: Vec<u8>,
+}
+
+/// f32 bit patterns per bucket of [`SrgbBytes::bucket_start`].
+const BUCKET_SHIFT: u32 = 16;
+
+impl SrgbBytes {
+    /// The shared table (computed on first use: ~8k `powf` calls).
+    pub fn get() -> &'static SrgbBytes {
+        static TABLE: std::sync::OnceLock<SrgbBytes> = std::sync::OnceLock::new();
+        TABLE.get_or_init(SrgbBytes::build)
+    }
+
+    fn build() -> SrgbBytes {
+        let direct = |bits: u32| quantize_u8(linear_to_srgb(f32::from_bits(bits)));
+        let mut thresholds = [0f32; 255];
+        for (i, t) in thresholds.iter_mut().enumerate() {
+            let b = i as u8 + 1;
+            // Smallest non-negative f32 (ordered by bit pattern) with direct(bits) ≥ b.
+            let (mut lo, mut hi) = (0u32, 1f32.to_bits());
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if direct(mid) >= b {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            *t = f32::from_bits(lo);
+        }
+        let buckets = (1f32.to_bits() >> BUCKET_SHIFT) as usize;
+        let bucket_start = (0..buckets)
+            .map(|k| thresholds.partition_point(|&t| t <= f32::from_bits((k as u32) << BUCKET_SHIFT)) as u8)
+            .collect();
+        SrgbBytes { thresholds, bucket_start }
+    }
+
+    /// `quantize_u8(linear_to_srgb(c))` for a finite `c`.
+    #[inline]
+    pub fn byte(&self, c: f32) -> u8 {
+        // Zero, negative values and NaN encode to ≤ 0 (or are written black by the caller).
+        if !(c > 0.0) {
+            return 0;
+        }
+        if c >= 1.0 {
+            return 255;
+        }
+        let mut b = self.bucket_start[(c.to_bits() >> BUCKET_SHIFT) as usize];
+        while b < 255 && self.thresholds[b as usize] <= c {
+            b += 1;
+        }
+        b
+    }
+}
+
 /// Parses `#rrggbb` (case-insensitive) into an sRGB-encoded triple in 0–1.
 pub fn parse_hex(s: &str) -> Option<Rgb> {
     let hex = s.strip_prefix('#')?;
@@ -79,6 +144,30 @@ mod tests {
             let lin = srgb_to_linear(b as f32 / 255.0);
             assert_eq!(quantize_u8(linear_to_srgb(lin)) as u32, b, "byte {b}");
         }
+    }
+
+    #[test]
+    fn the_srgb_byte_table_equals_the_direct_encode_around_every_threshold() {
+        let table = SrgbBytes::get();
+        let direct = |c: f32| quantize_u8(linear_to_srgb(c));
+        for t in table.thresholds {
+            let bits = t.to_bits();
+            for b in bits.saturating_sub(4096)..=bits + 4096 {
+                let c = f32::from_bits(b);
+                assert_eq!(table.byte(c), direct(c), "at {c:e} (bits {b:#x})");
+            }
+        }
+        // And across the range, including out-of-range and negative values.
+        let mut x = 0x9e37_79b9u32;
+        for _ in 0..200_000 {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            let c = (x as f32 / u32::MAX as f32) * 1.2 - 0.1;
+            assert_eq!(table.byte(c), direct(c), "at {c:e}");
+        }
+        assert_eq!(table.byte(-0.0), 0);
+        assert_eq!(table.byte(7.0), 255);
     }
 
     #[test]

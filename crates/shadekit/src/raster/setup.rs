@@ -120,7 +120,16 @@ impl Viewport {
         // GL window x = (ndc + 1)·W/2 from the left; y from the bottom, flipped to rows from the top.
         let wx = nx * half_w + half_w;
         let wy = self.height as f32 - (ny * half_h + half_h);
-        let snap = |c: f32| (c as f64 * SUBPIXEL_ONE as f64).round() as i32;
+        // Round half away from zero, as `f64::round` does, without its libm call (the guard
+        // band keeps |c·256| far below 2^31, where adding 0.5 and truncating is exact).
+        let snap = |c: f32| {
+            let v = c as f64 * SUBPIXEL_ONE as f64;
+            if v >= 0.0 {
+                (v + 0.5) as i32
+            } else {
+                (v - 0.5) as i32
+            }
+        };
         ScreenVertex { x: snap(wx), y: snap(wy), z: nz * 0.5 + 0.5, inv_w, bary: v.bary }
     }
 }

@@ -7,7 +7,7 @@
 
 use super::pixel::Sample;
 use super::prepare::Prepared;
-use crate::color::{linear_to_srgb_rgb, quantize_u8};
+use crate::color::{quantize_u8, SrgbBytes};
 use crate::image::Aov;
 use crate::scene::LightingModel;
 use crate::shading::tonemap::tone_map;
@@ -32,27 +32,38 @@ fn bytes(c: Vec3) -> [u8; 3] {
 }
 
 impl Prepared<'_> {
-    /// The output chain after lighting: tone map, then encode (threejs); identity (textbook).
-    fn output(&self, linear: Vec3) -> (Vec3, Vec3) {
+    /// The output chain after lighting: tone map (threejs), then the value before encoding.
+    fn mapped(&self, linear: Vec3) -> Vec3 {
         match self.model {
-            LightingModel::Textbook => (linear, linear),
+            LightingModel::Textbook => linear,
+            LightingModel::ThreeJs => tone_map(self.tone_mapping, self.exposure, linear).unwrap_or(linear),
+        }
+    }
+
+    /// The 8-bit output of a linear value: textbook clips the value as it is; threejs
+    /// sRGB-encodes the tone-mapped value (through the exact byte table) and clips.
+    fn output_bytes(&self, linear: Vec3) -> [u8; 3] {
+        let m = self.mapped(linear);
+        match self.model {
+            LightingModel::Textbook => bytes(m),
             LightingModel::ThreeJs => {
-                let mapped = tone_map(self.tone_mapping, self.exposure, linear).unwrap_or(linear);
-                (mapped, linear_to_srgb_rgb(mapped))
+                let t = SrgbBytes::get();
+                [t.byte(m.x), t.byte(m.y), t.byte(m.z)]
             }
         }
     }
 
     pub fn resolve(&self, s: &Sample) -> Resolved {
-        let (linear, encoded) = self.output(s.components.sum());
-        let finite = encoded.is_finite();
-        Resolved { color: if finite { bytes(encoded) } else { [0; 3] }, linear, finite }
+        let sum = s.components.sum();
+        let finite = sum.is_finite();
+        let color = if finite { self.output_bytes(sum) } else { [0; 3] };
+        Resolved { color, linear: self.mapped(sum), finite }
     }
 
     /// The value of `aov` at a shaded pixel (only computed when asked for).
     pub fn resolve_aov(&self, aov: Aov, s: &Sample) -> AovValue {
         let c = &s.components;
-        let term = |t: Vec3| AovValue::Rgb(bytes(self.output(t).1));
+        let term = |t: Vec3| AovValue::Rgb(self.output_bytes(t));
         match aov {
             Aov::Ambient => term(c.ambient),
             Aov::Diffuse => term(c.diffuse),

@@ -75,7 +75,14 @@ impl Falloff {
     pub fn at(&self, d: f32) -> f32 {
         match *self {
             Falloff::Physical { distance, decay } => {
-                let mut a = 1.0 / d.powf(decay).max(0.01);
+                // The common exponents exactly, the rest through powf.
+                let d_decay = match decay {
+                    0.0 => 1.0,
+                    1.0 => d,
+                    2.0 => d * d,
+                    _ => d.powf(decay),
+                };
+                let mut a = 1.0 / d_decay.max(0.01);
                 if distance > 0.0 {
                     let r = d / distance;
                     let w = (1.0 - r * r * r * r).clamp(0.0, 1.0);
