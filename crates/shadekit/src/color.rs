@@ -97,7 +97,7 @@ impl SrgbBytes {
     #[inline]
     pub fn byte(&self, c: f32) -> u8 {
         // Zero, negative values and NaN encode to ≤ 0 (or are written black by the caller).
-        if !(c > 0.0) {
+        if c.is_nan() || c <= 0.0 {
             return 0;
         }
         if c >= 1.0 {
