@@ -72,6 +72,7 @@ pub enum Falloff {
 }
 
 impl Falloff {
+    #[inline]
     pub fn at(&self, d: f32) -> f32 {
         match *self {
             Falloff::Physical { distance, decay } => {

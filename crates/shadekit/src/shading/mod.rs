@@ -72,6 +72,7 @@ pub fn shade(model: LightingModel, material: &SurfaceMaterial, lights: &LightSet
 }
 
 /// GLSL `smoothstep`, with three.js's hard step when both edges are equal (SHADING.md §T2.5).
+#[inline]
 pub(crate) fn spot_factor(cone_cos: f32, penumbra_cos: f32, c: f32) -> f32 {
     if penumbra_cos <= cone_cos {
         return if c > cone_cos { 1.0 } else { 0.0 };

@@ -13,39 +13,48 @@ use super::{spot_factor, Components, SurfacePoint};
 use crate::scene::MaterialKind;
 use glam::Vec3;
 
+/// One light's `(diffuse, specular)` for unit `l` toward it (nothing where N·L ≤ 0).
+#[inline(always)]
+fn direct(m: &SurfaceMaterial, p: &SurfacePoint, l: Vec3, radiance: Vec3) -> (Vec3, Vec3) {
+    let n = p.normal;
+    let nl = n.dot(l);
+    if nl <= 0.0 {
+        return (Vec3::ZERO, Vec3::ZERO);
+    }
+    let diffuse = m.kd * p.base_color * radiance * nl;
+    let specular = if m.kind == MaterialKind::Phong {
+        let r = 2.0 * nl * n - l;
+        let rv = r.dot(p.view).max(0.0);
+        m.ks * m.specular * radiance * rv.powf(m.shininess)
+    } else {
+        Vec3::ZERO
+    };
+    (diffuse, specular)
+}
+
 pub fn shade(m: &SurfaceMaterial, lights: &LightSet, p: &SurfacePoint) -> Components {
     let base = p.base_color;
     if m.kind == MaterialKind::Basic {
         return Components { emissive: base, ..Components::ZERO };
     }
-    let n = p.normal;
     let mut ambient_light = lights.ambient;
     for h in &lights.hemispheres {
-        let w = 0.5 * n.dot(h.direction) + 0.5;
+        let w = 0.5 * p.normal.dot(h.direction) + 0.5;
         ambient_light += h.ground.lerp(h.sky, w);
     }
-    let phong = m.kind == MaterialKind::Phong;
     let mut diffuse = Vec3::ZERO;
     let mut specular = Vec3::ZERO;
-    let mut add = |l: Vec3, radiance: Vec3| {
-        let nl = n.dot(l);
-        if nl <= 0.0 {
-            return;
-        }
-        diffuse += m.kd * base * radiance * nl;
-        if phong {
-            let r = 2.0 * nl * n - l;
-            let rv = r.dot(p.view).max(0.0);
-            specular += m.ks * m.specular * radiance * rv.powf(m.shininess);
-        }
+    let mut add = |(d, s): (Vec3, Vec3)| {
+        diffuse += d;
+        specular += s;
     };
     for d in &lights.directionals {
-        add(d.direction, d.color);
+        add(direct(m, p, d.direction, d.color));
     }
     for pt in &lights.points {
         let to_light = pt.position - p.position;
         let dist = to_light.length();
-        add(to_light / dist, pt.color * pt.falloff.at(dist));
+        add(direct(m, p, to_light / dist, pt.color * pt.falloff.at(dist)));
     }
     for s in &lights.spots {
         let to_light = s.position - p.position;
@@ -53,7 +62,7 @@ pub fn shade(m: &SurfaceMaterial, lights: &LightSet, p: &SurfacePoint) -> Compon
         let l = to_light / dist;
         let cone = spot_factor(s.cone_cos, s.penumbra_cos, l.dot(s.direction));
         if cone > 0.0 {
-            add(l, s.color * s.falloff.at(dist) * cone);
+            add(direct(m, p, l, s.color * s.falloff.at(dist) * cone));
         }
     }
     Components { ambient: m.ka * base * ambient_light, diffuse, specular, emissive: m.emissive }

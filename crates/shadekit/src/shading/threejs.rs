@@ -15,11 +15,13 @@ use glam::Vec3;
 const RECIPROCAL_PI: f32 = std::f32::consts::FRAC_1_PI;
 
 /// `F_Schlick(f0, f90 = 1, dotVH)` in three.js's exp2 form.
+#[inline(always)]
 fn fresnel(f0: Vec3, vh: f32) -> Vec3 {
     let f = ((-5.55473 * vh - 6.98316) * vh).exp2();
     f0 * (1.0 - f) + Vec3::splat(f)
 }
 
+#[inline(always)]
 fn blinn_phong(l: Vec3, v: Vec3, n: Vec3, specular: Vec3, shininess: f32) -> Vec3 {
     let h = (l + v).normalize();
     let nh = n.dot(h).clamp(0.0, 1.0);
@@ -29,29 +31,33 @@ fn blinn_phong(l: Vec3, v: Vec3, n: Vec3, specular: Vec3, shininess: f32) -> Vec
     fresnel(specular, vh) * (g * d)
 }
 
+/// One direct light's contribution, `(diffuse, specular)`, for unit `l` toward the light.
+#[inline(always)]
+fn direct(m: &SurfaceMaterial, p: &SurfacePoint, brdf_lambert: Vec3, l: Vec3, color: Vec3) -> (Vec3, Vec3) {
+    let nl = p.normal.dot(l).clamp(0.0, 1.0);
+    let irradiance = nl * color;
+    let specular = if m.kind == MaterialKind::Phong {
+        irradiance * blinn_phong(l, p.view, p.normal, m.specular, m.shininess)
+    } else {
+        Vec3::ZERO
+    };
+    (irradiance * brdf_lambert, specular)
+}
+
 pub fn shade(m: &SurfaceMaterial, lights: &LightSet, p: &SurfacePoint) -> Components {
     let diffuse_color = p.base_color;
     if m.kind == MaterialKind::Basic {
         return Components { emissive: diffuse_color, ..Components::ZERO };
     }
-    let n = p.normal;
-    let v = p.view;
     let brdf_lambert = diffuse_color * RECIPROCAL_PI;
-    let phong = m.kind == MaterialKind::Phong;
     let mut direct_diffuse = Vec3::ZERO;
     let mut direct_specular = Vec3::ZERO;
-    let mut direct = |l: Vec3, color: Vec3| {
-        let nl = n.dot(l).clamp(0.0, 1.0);
-        let irradiance = nl * color;
-        direct_diffuse += irradiance * brdf_lambert;
-        if phong {
-            direct_specular += irradiance * blinn_phong(l, v, n, m.specular, m.shininess);
-        }
-    };
     for pt in &lights.points {
         let lv = pt.position - p.position;
         let d = lv.length();
-        direct(lv.normalize(), pt.color * pt.falloff.at(d));
+        let (dd, ds) = direct(m, p, brdf_lambert, lv.normalize(), pt.color * pt.falloff.at(d));
+        direct_diffuse += dd;
+        direct_specular += ds;
     }
     for s in &lights.spots {
         let lv = s.position - p.position;
@@ -59,15 +65,19 @@ pub fn shade(m: &SurfaceMaterial, lights: &LightSet, p: &SurfacePoint) -> Compon
         let l = lv.normalize();
         let cone = spot_factor(s.cone_cos, s.penumbra_cos, l.dot(s.direction));
         if cone > 0.0 {
-            direct(l, s.color * cone * s.falloff.at(d));
+            let (dd, ds) = direct(m, p, brdf_lambert, l, s.color * cone * s.falloff.at(d));
+            direct_diffuse += dd;
+            direct_specular += ds;
         }
     }
     for dl in &lights.directionals {
-        direct(dl.direction, dl.color);
+        let (dd, ds) = direct(m, p, brdf_lambert, dl.direction, dl.color);
+        direct_diffuse += dd;
+        direct_specular += ds;
     }
     let mut irradiance = lights.ambient;
     for h in &lights.hemispheres {
-        let w = 0.5 * n.dot(h.direction) + 0.5;
+        let w = 0.5 * p.normal.dot(h.direction) + 0.5;
         irradiance += h.ground.lerp(h.sky, w);
     }
     Components {
