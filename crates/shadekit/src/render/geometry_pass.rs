@@ -39,6 +39,9 @@ pub struct GeometryPass {
     pub faces: Vec<FaceData>,
 }
 
+/// Triangles per set-up work item.
+const SETUP_CHUNK: usize = 8192;
+
 pub fn view_vector(orthographic: bool, p: Vec3) -> Vec3 {
     if orthographic {
         Vec3::Z
@@ -118,9 +121,16 @@ impl Prepared<'_> {
         face
     }
 
-    fn setup_draw(&self, draw_index: usize, draw: &Draw, verts: &DrawVertices) -> (Vec<RasterTriangle>, Vec<FaceData>) {
+    /// Sets up triangles `range` (triangle numbers within the draw) of one draw.
+    fn setup_chunk(
+        &self,
+        draw_index: usize,
+        draw: &Draw,
+        verts: &DrawVertices,
+        range: std::ops::Range<usize>,
+    ) -> (Vec<RasterTriangle>, Vec<FaceData>) {
         let viewport = Viewport { width: self.width, height: self.height };
-        let indices = &draw.mesh.indices[draw.first_index..draw.first_index + draw.index_count];
+        let indices = &draw.mesh.indices[draw.first_index + range.start * 3..draw.first_index + range.end * 3];
         let mut tris = Vec::with_capacity(indices.len() / 3);
         let mut faces = Vec::new();
         let needs_face = draw.mode == Mode::Flat || draw.mode == Mode::Unlit && verts.out.view_normal.is_none();
@@ -128,7 +138,8 @@ impl Prepared<'_> {
             let idx = [idx[0], idx[1], idx[2]];
             let clip = idx.map(|i| verts.out.clip[i as usize]);
             let before = tris.len();
-            setup_triangle(clip, &viewport, draw.cull(), draw.mirrored, draw_index as u32, t as u32, &mut tris);
+            let triangle = (range.start + t) as u32;
+            setup_triangle(clip, &viewport, draw.cull(), draw.mirrored, draw_index as u32, triangle, &mut tris);
             let added = tris.len() - before;
             if added > 0 {
                 let face = if needs_face { self.face_data(draw, verts, idx) } else { FaceData::default() };
@@ -140,13 +151,19 @@ impl Prepared<'_> {
 
     pub fn geometry_pass(&self) -> GeometryPass {
         let vertices: Vec<DrawVertices> = self.draws.par_iter().map(|d| self.vertex_stage(d)).collect();
-        let per_draw: Vec<(Vec<RasterTriangle>, Vec<FaceData>)> = self
+        // Set-up work in chunks of at most SETUP_CHUNK triangles, so one big mesh spreads over
+        // the threads too; chunks are concatenated in (draw, triangle) order.
+        let chunks: Vec<(usize, std::ops::Range<usize>)> = self
             .draws
-            .par_iter()
-            .zip(vertices.par_iter())
+            .iter()
             .enumerate()
-            .map(|(i, (d, v))| self.setup_draw(i, d, v))
+            .flat_map(|(i, d)| {
+                let n = d.index_count / 3;
+                (0..n.div_ceil(SETUP_CHUNK)).map(move |c| (i, c * SETUP_CHUNK..((c + 1) * SETUP_CHUNK).min(n)))
+            })
             .collect();
+        let per_draw: Vec<(Vec<RasterTriangle>, Vec<FaceData>)> =
+            chunks.into_par_iter().map(|(i, range)| self.setup_chunk(i, &self.draws[i], &vertices[i], range)).collect();
         let total = per_draw.iter().map(|(t, _)| t.len()).sum();
         let mut triangles = Vec::with_capacity(total);
         let mut faces = Vec::with_capacity(total);
