@@ -39,7 +39,7 @@ fn count(raster: &[RasterTriangle], width: u32, height: u32) -> Vec<u32> {
     for (ti, list) in bins.lists.iter().enumerate() {
         let rect = bins.tile_rect(ti, width, height);
         for &id in list {
-            for_each_covered(&raster[id as usize], rect, |px, py, _| counts[(py * width + px) as usize] += 1);
+            for_each_covered(&raster[id as usize], rect, |px, py| counts[(py * width + px) as usize] += 1);
         }
     }
     counts

@@ -66,31 +66,6 @@ impl RasterTriangle {
             1
         }
     }
-
-    /// Screen-space barycentrics and perspective-correct barycentrics *in the original
-    /// triangle* at the centre of pixel (px, py).
-    pub fn interpolation_weights(&self, px: u32, py: u32) -> ([f32; 3], Vec3) {
-        let cx = px as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
-        let cy = py as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
-        let inv_area = 1.0 / self.area as f64;
-        let l = [
-            self.edge(0, cx, cy) as f64 * inv_area,
-            self.edge(1, cx, cy) as f64 * inv_area,
-            self.edge(2, cx, cy) as f64 * inv_area,
-        ];
-        let pw = [l[0] * self.inv_w[0] as f64, l[1] * self.inv_w[1] as f64, l[2] * self.inv_w[2] as f64];
-        let inv_sum = 1.0 / (pw[0] + pw[1] + pw[2]);
-        let mu = [(pw[0] * inv_sum) as f32, (pw[1] * inv_sum) as f32, (pw[2] * inv_sum) as f32];
-        let bary = self.bary[0] * mu[0] + self.bary[1] * mu[1] + self.bary[2] * mu[2];
-        ([l[0] as f32, l[1] as f32, l[2] as f32], bary)
-    }
-
-    /// Window depth at a pixel from its screen-space barycentrics (depth is affine on screen).
-    #[inline]
-    pub fn depth(&self, e: [i64; 3]) -> f32 {
-        ((e[0] as f64 * self.z[0] as f64 + e[1] as f64 * self.z[1] as f64 + e[2] as f64 * self.z[2] as f64)
-            / self.area as f64) as f32
-    }
 }
 
 /// Maps clip space to the image.
