@@ -135,12 +135,12 @@ impl TileVisibility {
                 let z_row = e[0] as f64 * z[0] + e[1] as f64 * z[1] + e[2] as f64 * z[2];
                 let base = ((py - rect[1]) * width + (spans.x0 - rect[0])) as usize;
                 let (depth, triangle) = (&mut depth[base..], &mut triangle[base..]);
+                // Branch-free so the compiler can vectorise the span.
                 for i in lo as usize..=hi as usize {
                     let z = (z_row + dz * i as f64) as f32;
-                    if z <= depth[i] {
-                        depth[i] = z;
-                        triangle[i] = id;
-                    }
+                    let pass = z <= depth[i];
+                    depth[i] = if pass { z } else { depth[i] };
+                    triangle[i] = if pass { id } else { triangle[i] };
                 }
             });
         }
