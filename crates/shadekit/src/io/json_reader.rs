@@ -454,3 +454,19 @@ mod tests {
         assert!(flat_f32(&at(&v)).unwrap_err().message.contains("too large"));
     }
 }
+
+/// An OrthographicCamera's `left`, `right`, `top`, `bottom` (three.js defaults ±1), which must
+/// span a non-empty rectangle. Both scene formats name them alike.
+pub(crate) fn orthographic_extents(o: &Obj) -> Res<(f64, f64, f64, f64)> {
+    let left = o.f64_or("left", -1.0)?;
+    let right = o.f64_or("right", 1.0)?;
+    let top = o.f64_or("top", 1.0)?;
+    let bottom = o.f64_or("bottom", -1.0)?;
+    if left == right {
+        return Err(o.err(format!("left and right must differ (both are {left})")));
+    }
+    if top == bottom {
+        return Err(o.err(format!("top and bottom must differ (both are {top})")));
+    }
+    Ok((left, right, top, bottom))
+}

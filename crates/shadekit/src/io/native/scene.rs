@@ -10,7 +10,7 @@ use super::materials::{self, Materials};
 use super::objects;
 use super::Ctx;
 use crate::color::Rgb;
-use crate::io::json_reader::{At, Obj, Res};
+use crate::io::json_reader::{orthographic_extents, At, Obj, Res};
 use crate::io::threejs::transform;
 use crate::scene::{look_at_matrix, Camera, Light, LightKind, LightingModel, Projection, Scene, ToneMapping};
 use glam::{DMat4, DVec3};
@@ -103,16 +103,7 @@ fn parse_camera(at: &At) -> Res<Camera> {
         let aspect = o.opt("aspect", |at| at.f64_where(|v| v > 0.0, "a number > 0"))?;
         Projection::Perspective { fov, near, far, aspect, zoom }
     } else {
-        let left = o.f64_or("left", -1.0)?;
-        let right = o.f64_or("right", 1.0)?;
-        let top = o.f64_or("top", 1.0)?;
-        let bottom = o.f64_or("bottom", -1.0)?;
-        if left == right {
-            return Err(o.err(format!("left and right must differ (both are {left})")));
-        }
-        if top == bottom {
-            return Err(o.err(format!("top and bottom must differ (both are {top})")));
-        }
+        let (left, right, top, bottom) = orthographic_extents(&o)?;
         Projection::Orthographic { left, right, top, bottom, near, far, zoom }
     };
 

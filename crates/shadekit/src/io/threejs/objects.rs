@@ -14,7 +14,7 @@ use super::tree::Tree;
 use super::{hex_color, Warnings};
 use crate::color::Rgb;
 use crate::geometry::Mesh;
-use crate::io::json_reader::{At, Invalid, Obj, Res};
+use crate::io::json_reader::{orthographic_extents, At, Invalid, Obj, Res};
 use crate::io::primitives::Totals;
 use crate::io::Limits;
 use crate::scene::{Light, LightKind, Node, Projection};
@@ -371,16 +371,7 @@ pub(super) fn projection<'a>(o: &Obj<'a>, at: &At<'a>) -> Res<(Projection, f64, 
         let blame = aspect_at.unwrap_or_else(|| at.clone());
         Ok((Projection::Perspective { fov, near, far, aspect: Some(aspect), zoom }, aspect, blame))
     } else {
-        let left = o.f64_or("left", -1.0)?;
-        let right = o.f64_or("right", 1.0)?;
-        let top = o.f64_or("top", 1.0)?;
-        let bottom = o.f64_or("bottom", -1.0)?;
-        if left == right {
-            return Err(o.err(format!("left and right must differ (both are {left})")));
-        }
-        if top == bottom {
-            return Err(o.err(format!("top and bottom must differ (both are {top})")));
-        }
+        let (left, right, top, bottom) = orthographic_extents(o)?;
         let near = o.f64_or("near", 0.1)?;
         let far = far(o, near)?;
         let aspect = ((right - left) / (top - bottom)).abs();
