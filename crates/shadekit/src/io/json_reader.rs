@@ -340,6 +340,22 @@ pub(crate) fn flat_u32(at: &At) -> Res<Vec<u32>> {
     Ok(out)
 }
 
+/// An OrthographicCamera's `left`, `right`, `top`, `bottom` (three.js defaults ±1), which must
+/// span a non-empty rectangle. Both scene formats name them alike.
+pub(crate) fn orthographic_extents(o: &Obj) -> Res<(f64, f64, f64, f64)> {
+    let left = o.f64_or("left", -1.0)?;
+    let right = o.f64_or("right", 1.0)?;
+    let top = o.f64_or("top", 1.0)?;
+    let bottom = o.f64_or("bottom", -1.0)?;
+    if left == right {
+        return Err(o.err(format!("left and right must differ (both are {left})")));
+    }
+    if top == bottom {
+        return Err(o.err(format!("top and bottom must differ (both are {top})")));
+    }
+    Ok((left, right, top, bottom))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -453,20 +469,4 @@ mod tests {
         let v = json!([0, 1e300]);
         assert!(flat_f32(&at(&v)).unwrap_err().message.contains("too large"));
     }
-}
-
-/// An OrthographicCamera's `left`, `right`, `top`, `bottom` (three.js defaults ±1), which must
-/// span a non-empty rectangle. Both scene formats name them alike.
-pub(crate) fn orthographic_extents(o: &Obj) -> Res<(f64, f64, f64, f64)> {
-    let left = o.f64_or("left", -1.0)?;
-    let right = o.f64_or("right", 1.0)?;
-    let top = o.f64_or("top", 1.0)?;
-    let bottom = o.f64_or("bottom", -1.0)?;
-    if left == right {
-        return Err(o.err(format!("left and right must differ (both are {left})")));
-    }
-    if top == bottom {
-        return Err(o.err(format!("top and bottom must differ (both are {top})")));
-    }
-    Ok((left, right, top, bottom))
 }
