@@ -1,0 +1,691 @@
+#!/usr/bin/env python3
+"""bench/run: shadekit against Mesa llvmpipe and three.js r187 on SwiftShader, side by side, in one
+run on one machine. See bench/NOTES.md for what each column means; `bench/run --help` for options.
+
+Per case (scene x resolution), in this order: `shadekit bench` with all threads, with 1 thread,
+the llvmpipe peer (lib/llvmpipe_peer.py, one process for the run), the three.js peer
+(lib/threejs-peer.mjs: one Chromium for the run). Every renderer: warm-up frames, then timed
+frames, median reported; a frame is the render plus the read-back of the 8-bit image to memory;
+scene load/upload/first-frame times are reported apart. At 512x512 every renderer's last frame is
+saved under bench/out/pictures/ and compared with shadekit's.
+"""
+
+import argparse
+import datetime as dt
+import fnmatch
+import json
+import math
+import os
+import platform
+import select
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+BENCH = Path(__file__).resolve().parent.parent
+ROOT = BENCH.parent
+SCENES = BENCH / "scenes"
+OUT = BENCH / "out"
+RESULTS = BENCH / "results"
+
+SIZES = {"512": (512, 512), "1080": (1920, 1080), "4k": (3840, 2160)}
+SIZE_ALIASES = {"512x512": "512", "1080p": "1080", "1920x1080": "1080", "2160": "4k", "2160p": "4k", "3840x2160": "4k", "4K": "4k"}
+RENDERERS = ["shadekit", "shadekit-1", "llvmpipe", "threejs"]
+LABELS = {"shadekit": "shadekit", "shadekit-1": "shadekit 1 thr", "llvmpipe": "llvmpipe", "threejs": "three.js/SwiftShader"}
+TIMEOUT_S = 1800  # one renderer on one case
+MIB = 1024 * 1024
+GNU_TIME = "/usr/bin/time"  # Debian package "time"
+
+
+def log(msg):
+    print(msg, file=sys.stderr, flush=True)
+
+
+class HarnessError(Exception):
+    pass
+
+
+# ---------------------------------------------------------------------------- arguments
+
+
+def parse_args(argv):
+    ap = argparse.ArgumentParser(
+        prog="bench/run",
+        description="shadekit vs llvmpipe vs three.js/SwiftShader: ms per frame, side by side (bench/NOTES.md).",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="""examples:
+  bench/run                                   everything (writes bench/results/latest.{json,md})
+  bench/run --quick                           512x512 and 1920x1080 only, 5 frames after 1 warm-up
+  bench/run --scenes bunny --sizes 512        one case, in seconds
+  bench/run --scenes 'sphere-*' --renderers shadekit,llvmpipe
+  SHADEKIT=/path/to/shadekit bench/run --no-build ...""",
+    )
+    ap.add_argument("--quick", action="store_true", help="512x512 and 1920x1080 only, fewer frames (5 after 1 warm-up)")
+    ap.add_argument("--scenes", help="comma-separated scene names or globs (default: all; --list shows them)")
+    ap.add_argument("--sizes", help="comma-separated: 512, 1080, 4k or WxH (default: all three; --quick: 512,1080)")
+    ap.add_argument("--renderers", help=f"comma-separated subset of {','.join(RENDERERS)} (default: all)")
+    ap.add_argument("--frames", type=int, help="timed frames per case (default 20; --quick 5)")
+    ap.add_argument("--warmup", type=int, help="warm-up frames per case (default 3; --quick 1)")
+    ap.add_argument("--cli-runs", type=int, default=20, help="runs of the whole `shadekit render` CLI to time (0: skip; default 20)")
+    ap.add_argument("--no-build", action="store_true", help="use target/release/shadekit as it is (or $SHADEKIT)")
+    ap.add_argument("--no-pictures", action="store_true", help="skip saving and comparing the 512x512 frames")
+    ap.add_argument("--regenerate", action="store_true", help="regenerate bench/scenes/ even if up to date")
+    ap.add_argument("--results", help="folder for latest.json/latest.md (default: bench/results/ for a full run, "
+                    "bench/out/ for --quick or filtered runs)")
+    ap.add_argument("--list", action="store_true", help="list the scenes and sizes and exit")
+    a = ap.parse_args(argv)
+    a.frames = a.frames if a.frames is not None else (5 if a.quick else 20)
+    a.warmup = a.warmup if a.warmup is not None else (1 if a.quick else 3)
+    if a.frames < 1 or a.warmup < 0:
+        ap.error("--frames must be >= 1 and --warmup >= 0")
+    a.renderers = split(a.renderers) or list(RENDERERS)
+    for r in a.renderers:
+        if r not in RENDERERS:
+            ap.error(f"unknown renderer {r!r} (choose from {', '.join(RENDERERS)})")
+    a.renderers = [r for r in RENDERERS if r in a.renderers]
+    sizes = split(a.sizes) or (["512", "1080"] if a.quick else list(SIZES))
+    a.sizes_given, a.sizes = bool(split(a.sizes)), []
+    for s in sizes:
+        key = SIZE_ALIASES.get(s, s.lower())
+        if key in SIZES:
+            a.sizes.append(SIZES[key])
+        else:
+            try:
+                w, h = (int(v) for v in s.lower().split("x"))
+            except ValueError:
+                ap.error(f"bad size {s!r}: use 512, 1080, 4k or WxH")
+            a.sizes.append((w, h))
+    # Only the full, default run writes bench/results/ (what the README quotes); anything else
+    # goes to bench/out/ unless --results says otherwise.
+    a.canonical = not (a.scenes or a.sizes_given or a.quick) and a.renderers == RENDERERS and (a.frames, a.warmup) == (20, 3)
+    return a
+
+
+def split(text):
+    return [t.strip() for t in text.split(",") if t.strip()] if text else []
+
+
+# ---------------------------------------------------------------------------- dependencies
+
+
+def check_dependencies(renderers):
+    """Everything the chosen renderers need; one message listing all that is missing."""
+    missing = []
+    py_mods = ["numpy", "PIL"] + (["moderngl", "glcontext"] if "llvmpipe" in renderers else [])
+    for mod in py_mods:
+        try:
+            __import__(mod)
+        except ImportError:
+            missing.append(f"Python module {mod!r} (pip install -r bench/requirements.txt)")
+    if any(r.startswith("shadekit") for r in renderers) and not Path(GNU_TIME).is_file():
+        missing.append(f"{GNU_TIME}, GNU time, for shadekit's peak RSS (apt-get install time)")
+    if shutil.which("node") is None:
+        missing.append("node (Node.js >= 20)")
+    for pkg in ["three", "bunny"]:
+        if not (BENCH / "node_modules" / pkg / "package.json").is_file():
+            missing.append(f"bench/node_modules/{pkg} (cd bench && npm ci)")
+    if "threejs" in renderers:
+        if not (ROOT / "parity" / "node_modules" / "playwright-core" / "package.json").is_file():
+            missing.append("parity/node_modules/playwright-core (cd parity && npm ci)")
+        chromium = os.environ.get("CHROMIUM")
+        candidates = [chromium] if chromium else ["/usr/lib/chromium/chromium", "/usr/lib/chromium-browser/chromium-browser"]
+        if not any(c and Path(c).is_file() for c in candidates):
+            missing.append("Chromium (apt-get install chromium; or set CHROMIUM to the real binary)")
+    if "llvmpipe" in renderers:
+        libs = ["libEGL.so.1", "libEGL_mesa.so.0"]
+        for lib in libs:
+            if not any(Path(d, lib).exists() for d in ["/usr/lib/x86_64-linux-gnu", "/usr/lib/aarch64-linux-gnu", "/usr/lib64", "/usr/lib"]):
+                missing.append(f"{lib} (apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)")
+    if missing:
+        raise HarnessError("missing dependencies; run bench/setup, or install them by hand:\n  - " + "\n  - ".join(missing))
+
+
+def shadekit_binary(no_build):
+    env = os.environ.get("SHADEKIT")
+    if env:
+        if not Path(env).is_file():
+            raise HarnessError(f"SHADEKIT={env} does not exist")
+        return Path(env)
+    exe = ROOT / "target" / "release" / "shadekit"
+    if not no_build:
+        if shutil.which("cargo") is None:
+            raise HarnessError("cargo not found: install Rust (rustup), or pass --no-build with a built target/release/shadekit")
+        log("building shadekit: cargo build --release -p shadekit-cli")
+        r = subprocess.run(["cargo", "build", "--release", "-p", "shadekit-cli"], cwd=ROOT)
+        if r.returncode != 0:
+            raise HarnessError("cargo build --release -p shadekit-cli failed")
+    if not exe.is_file():
+        raise HarnessError(f"{exe} is missing: build it (cargo build --release -p shadekit-cli) or drop --no-build")
+    # A private copy: a rebuild of target/ during the run must not change the binary under test.
+    copy = OUT / "bin" / f"shadekit-{os.getpid()}"
+    copy.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copy2(exe, copy)
+    return copy
+
+
+def take_lock():
+    """One bench/run at a time: two would time each other. Returns the open lock file."""
+    import fcntl
+
+    f = open(OUT / ".lock", "a+")
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        f.seek(0)
+        raise HarnessError(f"another bench/run is running (pid {f.read().strip() or '?'}); wait for it to finish")
+    f.seek(0)
+    f.truncate()
+    f.write(str(os.getpid()))
+    f.flush()
+    return f
+
+
+def ensure_scenes(force):
+    """Regenerates bench/scenes/ when it is missing or was written by another generator version."""
+    gen = BENCH / "lib" / "generate-scenes.mjs"
+    want = subprocess.run(["node", str(gen), "--hash"], capture_output=True, text=True, check=True).stdout.strip()
+    manifest = SCENES / "manifest.json"
+    have = None
+    if manifest.is_file():
+        have = json.loads(manifest.read_text()).get("generator")
+    if force or have != want:
+        log(f"generating scenes into bench/scenes/ ({'forced' if force else 'missing' if have is None else 'generator changed'})")
+        subprocess.run(["node", str(gen)], check=True, stdout=sys.stderr)
+    m = json.loads(manifest.read_text())
+    for name, s in m["scenes"].items():
+        for f in set(filter(None, s["files"].values())):
+            if not (SCENES / f).is_file():
+                raise HarnessError(f"bench/scenes/{f} (scene {name}) is missing: run bench/run --regenerate")
+    return m
+
+
+# ---------------------------------------------------------------------------- peers
+
+
+class LinePeer:
+    """A peer process speaking JSON lines: the first line says it is ready (or why not)."""
+
+    def __init__(self, name, cmd, env=None):
+        self.name = name
+        self.proc = subprocess.Popen(cmd, cwd=BENCH, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=sys.stderr,
+                                     text=True, env=env, bufsize=1)
+        hello = self._read(120)
+        if not hello.get("ok"):
+            self.close()
+            raise HarnessError(f"{name} peer did not start: {hello.get('error')}")
+        self.info = hello["info"]
+
+    def _read(self, timeout):
+        ready, _, _ = select.select([self.proc.stdout], [], [], timeout)
+        if not ready:
+            raise HarnessError(f"{self.name} peer: no answer in {timeout} s")
+        line = self.proc.stdout.readline()
+        if not line:
+            raise HarnessError(f"{self.name} peer exited (code {self.proc.poll()})")
+        return json.loads(line)
+
+    def request(self, req, timeout=TIMEOUT_S):
+        self.proc.stdin.write(json.dumps(req) + "\n")
+        self.proc.stdin.flush()
+        return self._read(timeout)
+
+    def close(self):
+        if self.proc.poll() is None:
+            try:
+                self.proc.stdin.write(json.dumps({"cmd": "quit"}) + "\n")
+                self.proc.stdin.flush()
+                self.proc.wait(timeout=30)
+            except (OSError, subprocess.TimeoutExpired):
+                self.proc.kill()
+                self.proc.wait()
+
+
+def shadekit_bench_rss(exe, scene_file, camera, w, h, frames, warmup, threads=None, png=None):
+    """`shadekit bench` under GNU time, for the process's own peak RSS.
+
+    Not wait4 from here: Python starts children with vfork, and Linux carries the parent's
+    high-water RSS into the child's ru_maxrss across exec, so every child would report at least
+    this interpreter's size. GNU time forks from a process of a few hundred KiB."""
+    cmd = [str(exe), "bench", str(scene_file), "--size", f"{w}x{h}", "--frames", str(frames), "--warmup", str(warmup)]
+    if camera:
+        cmd += ["--camera", camera]
+    if threads:
+        cmd += ["--threads", str(threads)]
+    if png:
+        cmd += ["-o", str(png)]
+    rss_file = OUT / ".shadekit-rss"
+    t0 = time.perf_counter()
+    try:
+        p = subprocess.run([GNU_TIME, "-f", "%M", "-o", str(rss_file), *cmd], capture_output=True, timeout=TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        return {"error": f"timed out after {TIMEOUT_S} s"}
+    wall = time.perf_counter() - t0
+    out, err = p.stdout.decode(errors="replace"), p.stderr.decode(errors="replace")
+    if p.returncode != 0:
+        return {"error": f"exit {p.returncode}: {err.strip()[-400:]}"}
+    lines = [ln for ln in out.splitlines() if ln.strip().startswith("{")]
+    if not lines:
+        return {"error": f"no JSON line on stdout: {out[-200:]!r}"}
+    r = json.loads(lines[-1])
+    r["peak_rss_bytes"] = int(rss_file.read_text().split()[-1]) * 1024  # KiB
+    r["wall_s"] = round(wall, 3)
+    if err.strip():
+        r["stderr"] = err.strip()[-400:]
+    return r
+
+
+# ---------------------------------------------------------------------------- machine
+
+
+def machine_info():
+    cpu = "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    mem = None
+    try:
+        for line in Path("/proc/meminfo").read_text().splitlines():
+            if line.startswith("MemTotal"):
+                mem = int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    nproc = subprocess.run(["nproc"], capture_output=True, text=True).stdout.strip()
+    return {
+        "nproc": int(nproc) if nproc.isdigit() else os.cpu_count(),
+        "cpu": cpu,
+        "memory_bytes": mem,
+        "kernel": platform.release(),
+        "loadavg_start": [round(x, 2) for x in os.getloadavg()],
+    }
+
+
+def versions(exe):
+    def cmd(*c):
+        try:
+            return subprocess.run(list(c), capture_output=True, text=True, cwd=ROOT, timeout=60).stdout.strip()
+        except (OSError, subprocess.TimeoutExpired):
+            return None
+
+    dirty = cmd("git", "status", "--porcelain", "--", "crates", "Cargo.toml", "Cargo.lock")
+    import hashlib
+
+    return {
+        "shadekit": cmd(str(exe), "--version"),
+        "shadekit_sha256": hashlib.sha256(Path(exe).read_bytes()).hexdigest()[:16],
+        "git": cmd("git", "rev-parse", "--short", "HEAD"),
+        "crates_dirty": bool(dirty),
+        "rustc": cmd("rustc", "--version"),
+        "python": platform.python_version(),
+        "node": cmd("node", "--version"),
+    }
+
+
+# ---------------------------------------------------------------------------- pictures
+
+
+def compare_pictures(name, files):
+    """PSNR and share of pixels within 2/255 of shadekit's frame; a side-by-side sheet."""
+    import numpy as np
+    from PIL import Image, ImageDraw
+
+    imgs = {}
+    for r, f in files.items():
+        if f and Path(f).is_file():
+            imgs[r] = np.asarray(Image.open(f).convert("RGB")).astype(np.int32)
+    out = {}
+    base = imgs.get("shadekit")
+    if base is not None:
+        for r, im in imgs.items():
+            if r == "shadekit" or im.shape != base.shape:
+                continue
+            d = np.abs(im - base)
+            mse = float((d.astype(np.float64) ** 2).mean())
+            dmax = d.max(axis=2)
+            out[r] = {
+                "psnr_db": round(10 * math.log10(255**2 / mse), 2) if mse > 0 else "inf",
+                "within2": round(float((dmax <= 2).mean()), 5),
+                "over16_px": int((dmax > 16).sum()),
+                "mean_abs": round(float(d.mean()), 3),
+            }
+    if imgs:
+        order = [r for r in ["shadekit", "llvmpipe", "threejs"] if r in imgs]
+        h, w = next(iter(imgs.values())).shape[:2]
+        sheet = Image.new("RGB", (w * len(order), h * 2 + 16), (0, 0, 0))
+        draw = ImageDraw.Draw(sheet)
+        for i, r in enumerate(order):
+            sheet.paste(Image.fromarray(imgs[r].astype(np.uint8)), (i * w, 16))
+            label = {"shadekit": "shadekit", "llvmpipe": "llvmpipe", "threejs": "three.js"}[r]
+            if r != "shadekit" and base is not None and r in out:
+                diff = np.clip(np.abs(imgs[r] - base) * 8, 0, 255).astype(np.uint8)
+                sheet.paste(Image.fromarray(diff), (i * w, 16 + h))
+                label += f"  (|diff| x8 below: {out[r]['psnr_db']} dB)"
+            draw.text((i * w + 4, 2), label, fill=(255, 255, 255))
+        sheet_path = OUT / "pictures" / f"{name}-compare.png"
+        sheet.save(sheet_path)
+        out["sheet"] = str(sheet_path.relative_to(ROOT))
+    return out
+
+
+# ---------------------------------------------------------------------------- tables
+
+
+def fmt_ms(r):
+    if r is None:
+        return "—"
+    if "error" in r:
+        return "error"
+    v = r["median_ms"]
+    return f"{v:.1f}" if v >= 10 else f"{v:.2f}"
+
+
+def ratio(a, b):
+    if not a or not b or "error" in a or "error" in b or not b["median_ms"]:
+        return None
+    return a["median_ms"] / b["median_ms"]
+
+
+def fmt_ratio(x):
+    return "—" if x is None else f"{x:.2f}×"
+
+
+def fmt_tris(n):
+    return f"{n / 1e6:.2f} M" if n >= 1e6 else f"{n / 1e3:.1f} k" if n >= 1e3 else str(n)
+
+
+def tables(res):
+    lines = []
+    base = res.get("shadekit_baseline_rss_bytes") or 0
+    lines.append("| scene | size | triangles | shadekit ms | shadekit 1 thr ms | llvmpipe ms | three.js/SwiftShader ms "
+                 "| llvmpipe ÷ shadekit | swiftshader ÷ shadekit | 1→N speed-up |")
+    lines.append("|---|---|--:|--:|--:|--:|--:|--:|--:|--:|")
+    for c in res["cases"]:
+        sk, sk1, lp, tj = (c.get(k) for k in ["shadekit", "shadekit-1", "llvmpipe", "threejs"])
+        tj_cell = "n/a¹" if c["shading"] == "gouraud" and "threejs" in res["settings"]["renderers"] else fmt_ms(tj)
+        lines.append(f"| {c['scene']} | {c['width']}×{c['height']} | {fmt_tris(c['triangles'])} | {fmt_ms(sk)} | {fmt_ms(sk1)} "
+                     f"| {fmt_ms(lp)} | {tj_cell} | {fmt_ratio(ratio(lp, sk))} | {fmt_ratio(ratio(tj, sk))} "
+                     f"| {fmt_ratio(ratio(sk1, sk))} |")
+    threads = next((c["shadekit"].get("threads") for c in res["cases"] if c.get("shadekit") and "threads" in c["shadekit"]), None)
+    lines.append("")
+    lines.append(f"Median ms per frame (render + read-back of the 8-bit image), {res['settings']['frames']} frames after "
+                 f"{res['settings']['warmup']} warm-up. shadekit = all threads ({threads}); ratios > 1× mean shadekit is faster.")
+    lines.append("¹ three.js has no Gouraud shading for MeshPhongMaterial: skipped (shadekit draws the native scene with "
+                 "`\"shading\": \"gouraud\"`, llvmpipe lights per vertex).")
+    lines.append("")
+    lines.append(f"Memory and set-up (shadekit: peak RSS of the `shadekit bench` process with all threads, and in brackets net "
+                 f"of the process's own {base / MIB:.1f} MiB (a 16×16 frame of 80 triangles); vertex data = "
+                 "vertices × 24 B + indices × 4 B; frame = W×H×8 B (RGBA8 + 4-byte depth); budget = vertex data × 3 + frame. "
+                 "Set-up, reported apart from the frames: shadekit = load + prepare; llvmpipe = read + upload, then the first "
+                 "frame (shader compile); three.js = fetch + ObjectLoader.parse, then the first frame (compile + upload)):")
+    lines.append("")
+    lines.append("| scene | size | vertex data MiB | frame MiB | budget MiB | shadekit peak RSS MiB (net) | net ≤ budget | shadekit prepare ms "
+                 "| llvmpipe upload + 1st frame ms | three.js parse + 1st frame ms |")
+    lines.append("|---|---|--:|--:|--:|--:|:-:|--:|--:|--:|")
+    for c in res["cases"]:
+        sk, lp, tj = c.get("shadekit"), c.get("llvmpipe"), c.get("threejs")
+        rss = sk.get("peak_rss_bytes") if sk and "error" not in sk else None
+        ok = "—" if rss is None else ("yes" if rss - base <= c["budget_bytes"] else "**no**")
+        rss_cell = "—" if rss is None else f"{rss / MIB:.1f} ({(rss - base) / MIB:.1f})"
+        prep = f"{sk['prepare_ms']:.1f}" if sk and "error" not in sk else "—"
+        lpp = f"{lp['upload_ms']:.1f} + {lp['first_frame_ms']:.1f}" if lp and "error" not in lp else "—"
+        tjp = f"{tj['fetch_ms'] + tj['parse_ms']:.1f} + {tj['first_frame_ms']:.1f}" if tj and "error" not in tj else "—"
+        lines.append(f"| {c['scene']} | {c['width']}×{c['height']} | {c['vertex_bytes'] / MIB:.1f} | {c['frame_bytes'] / MIB:.1f} "
+                     f"| {c['budget_bytes'] / MIB:.1f} | {rss_cell} | {ok} | {prep} | {lpp} | {tjp} |")
+    if res.get("cli"):
+        cl = res["cli"]
+        lines.append("")
+        if "error" in cl:
+            lines.append(f"Whole CLI (`{cl['command']}`): error: {cl['error']}")
+        else:
+            lines.append(f"Whole CLI, process start to written PNG (`{cl['command']}`): median {cl['median_ms']:.1f} ms "
+                         f"(min {cl['min_ms']:.1f}, max {cl['max_ms']:.1f}) over {cl['runs']} runs.")
+    if res.get("pictures"):
+        lines.append("")
+        lines.append("Picture check at 512×512 (each peer's last frame against shadekit's; sheets in bench/out/pictures/):")
+        lines.append("")
+        lines.append("| scene | llvmpipe PSNR dB | llvmpipe ≤2/255 | three.js PSNR dB | three.js ≤2/255 |")
+        lines.append("|---|--:|--:|--:|--:|")
+        for name, p in res["pictures"].items():
+            lp, tj = p.get("llvmpipe"), p.get("threejs")
+            cell = lambda x, k: "—" if not x else (f"{x[k]}" if k == "psnr_db" else f"{100 * x[k]:.2f} %")  # noqa: E731
+            lines.append(f"| {name} | {cell(lp, 'psnr_db')} | {cell(lp, 'within2')} | {cell(tj, 'psnr_db')} | {cell(tj, 'within2')} |")
+    errors = [(c["scene"], f"{c['width']}x{c['height']}", r, c[r]["error"]) for c in res["cases"] for r in RENDERERS
+              if c.get(r) and "error" in c[r]]
+    if errors:
+        lines.append("")
+        lines.append("Errors:")
+        for s, size, r, e in errors:
+            lines.append(f"- {s} {size} {LABELS[r]}: {e}")
+    if res.get("notes"):
+        lines.append("")
+        lines.append("Notes:")
+        for n in res["notes"]:
+            lines.append(f"- {n}")
+    return "\n".join(lines)
+
+
+def header_md(res):
+    m, v = res["machine"], res["versions"]
+    lp, tj = res["peers"].get("llvmpipe") or {}, res["peers"].get("threejs") or {}
+    mem = f", {m['memory_bytes'] / 2**30:.0f} GiB" if m.get("memory_bytes") else ""
+    out = [
+        f"# shadekit bench — {res['date']}{' (quick)' if res['settings']['quick'] else ''}",
+        "",
+        f"- Machine: {m['cpu']}, nproc {m['nproc']}{mem}, Linux {m['kernel']}; load average at start "
+        f"{' / '.join(map(str, m['loadavg_start']))}, at end {' / '.join(map(str, m.get('loadavg_end', [])))}",
+        f"- shadekit: {v['shadekit']} (git {v['git']}{', crates/ modified' if v['crates_dirty'] else ''}), {v['rustc']}",
+    ]
+    if lp:
+        out.append(f"- llvmpipe: {lp.get('GL_RENDERER')}, OpenGL {lp.get('GL_VERSION')} (moderngl {lp.get('moderngl')}, EGL)")
+    if tj:
+        out.append(f"- three.js {tj.get('three')} (REVISION {tj.get('revision')}) in Chromium {tj.get('chromium')}, "
+                   f"WebGL: {tj.get('unmaskedRenderer')}")
+    out.append(f"- Harness: {res['harness']['total_s']:.0f} s in all (`{' '.join(['bench/run', *res['argv']])}`)")
+    return "\n".join(out)
+
+
+# ---------------------------------------------------------------------------- main
+
+
+def main(argv):
+    a = parse_args(argv)
+    t_start = time.perf_counter()
+    phases = {}
+    if a.list:
+        m = json.loads((SCENES / "manifest.json").read_text()) if (SCENES / "manifest.json").is_file() else None
+        print("sizes: 512 (512x512), 1080 (1920x1080), 4k (3840x2160)")
+        print("scenes:" if m else "scenes (not generated yet):")
+        names = list(m["scenes"]) if m else subprocess.run(["node", str(BENCH / "lib" / "generate-scenes.mjs"), "--list"],
+                                                           capture_output=True, text=True).stdout.split()
+        for n in names:
+            print(f"  {n}" + (f"  ({m['scenes'][n]['triangles']} triangles, {m['scenes'][n]['shading']})" if m else ""))
+        return 0
+
+    check_dependencies(a.renderers)
+    OUT.mkdir(exist_ok=True)
+    lock = take_lock()  # noqa: F841 - held until the process exits
+    t = time.perf_counter()
+    exe = shadekit_binary(a.no_build)
+    try:
+        return measure(a, argv, exe, t_start, phases, t)
+    finally:
+        exe.unlink(missing_ok=True)
+
+
+def measure(a, argv, exe, t_start, phases, t):
+    phases["build_s"] = time.perf_counter() - t
+    t = time.perf_counter()
+    manifest = ensure_scenes(a.regenerate)
+    phases["generate_s"] = time.perf_counter() - t
+    names = list(manifest["scenes"])
+    if a.scenes:
+        pats = split(a.scenes)
+        names = [n for n in names if any(fnmatch.fnmatchcase(n, p) for p in pats)]
+        if not names:
+            raise HarnessError(f"no scene matches {a.scenes!r} (bench/run --list)")
+    cams = manifest["cameras"]
+    for w, h in a.sizes:
+        if not any(abs(asp - w / h) < 1e-3 for asp in cams.values()):
+            raise HarnessError(f"no camera for {w}x{h}: the scenes have aspects {', '.join(cams)}")
+
+    OUT.mkdir(exist_ok=True)
+    pictures = OUT / "pictures"
+    pictures.mkdir(exist_ok=True)
+    res = {
+        "date": dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        "argv": argv,
+        "machine": machine_info(),
+        "versions": versions(exe),
+        "settings": {"quick": a.quick, "frames": a.frames, "warmup": a.warmup, "renderers": a.renderers,
+                     "sizes": [f"{w}x{h}" for w, h in a.sizes], "scenes": names},
+        "peers": {},
+        "cases": [],
+        "notes": [],
+    }
+
+    if "shadekit" in a.renderers:
+        # The process's own footprint (binary, libraries, thread stacks): a 16x16 frame of 80 triangles.
+        base = shadekit_bench_rss(exe, SCENES / manifest["scenes"]["overdraw"]["files"]["shadekit"], "camera-1x1", 16, 16, 1, 0)
+        res["shadekit_baseline_rss_bytes"] = base.get("peak_rss_bytes")
+
+    t = time.perf_counter()
+    peers = {}
+    try:
+        if "llvmpipe" in a.renderers:
+            env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1")
+            peers["llvmpipe"] = LinePeer("llvmpipe", [sys.executable, str(BENCH / "lib" / "llvmpipe_peer.py"), "--serve"], env)
+            res["peers"]["llvmpipe"] = peers["llvmpipe"].info
+        if "threejs" in a.renderers:
+            peers["threejs"] = LinePeer("three.js", ["node", str(BENCH / "lib" / "threejs-peer.mjs"), "--serve"])
+            res["peers"]["threejs"] = peers["threejs"].info
+        phases["peers_start_s"] = time.perf_counter() - t
+
+        cases = [(n, w, h) for n in names for (w, h) in a.sizes]
+        t = time.perf_counter()
+        picture_files = {}
+        for i, (name, w, h) in enumerate(cases, 1):
+            s = manifest["scenes"][name]
+            camera = next(c for c, asp in cams.items() if abs(asp - w / h) < 1e-3)
+            frame_bytes = w * h * 8
+            case = {"scene": name, "width": w, "height": h, "shading": s["shading"], "camera": camera,
+                    "triangles": s["triangles"], "vertices": s["vertices"], "meshes": s["meshes"],
+                    "vertex_bytes": s["vertex_bytes"], "unique_vertex_bytes": s["unique_vertex_bytes"],
+                    "frame_bytes": frame_bytes, "budget_bytes": 3 * s["vertex_bytes"] + frame_bytes}
+            want_png = (w, h) == (512, 512) and not a.no_pictures
+            pngs = picture_files.setdefault(name, {}) if want_png else {}
+            sk_file = SCENES / s["files"]["shadekit"]
+            # Native scenes (the gouraud variants) have no named cameras: their aspect follows --size.
+            sk_cam = camera if s["files"]["shadekit"] == s["files"]["threejs"] else None
+            for r in a.renderers:
+                if r == "shadekit":
+                    png = pictures / f"{name}-shadekit.png" if want_png else None
+                    case[r] = shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, png=png)
+                    pngs["shadekit"] = png
+                elif r == "shadekit-1":
+                    case[r] = shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, threads=1)
+                elif r == "llvmpipe":
+                    png = pictures / f"{name}-llvmpipe.png" if want_png else None
+                    rep = peers["llvmpipe"].request({"header": str(SCENES / s["files"]["llvmpipe"]), "camera": camera,
+                                                     "width": w, "height": h, "frames": a.frames, "warmup": a.warmup,
+                                                     "png": str(png) if png else None})
+                    case[r] = rep if rep.pop("ok") else {"error": rep.get("error")}
+                    pngs["llvmpipe"] = png
+                elif r == "threejs":
+                    if s["files"]["threejs"] is None:
+                        case[r] = None
+                        continue
+                    rep = peers["threejs"].request({"scene": s["files"]["threejs"], "camera": camera, "width": w, "height": h,
+                                                    "frames": a.frames, "warmup": a.warmup, "capture": want_png})
+                    if rep.pop("ok"):
+                        image = rep.pop("image", None)
+                        if image:
+                            import base64
+
+                            import numpy as np
+                            from PIL import Image
+
+                            rgba = np.frombuffer(base64.b64decode(image), dtype=np.uint8).reshape(h, w, 4)
+                            png = pictures / f"{name}-threejs.png"
+                            Image.fromarray(np.ascontiguousarray(rgba[:, :, :3]), "RGB").save(png)
+                            pngs["threejs"] = png
+                        case[r] = rep
+                    else:
+                        case[r] = {"error": rep.get("error")}
+            check_case(case, res["notes"])
+            res["cases"].append(case)
+            cells = ", ".join(f"{LABELS[r]} {fmt_ms(case.get(r))}" for r in a.renderers)
+            log(f"[{i}/{len(cases)}] {name} {w}x{h}: {cells}")
+        phases["cases_s"] = time.perf_counter() - t
+    finally:
+        for p in peers.values():
+            p.close()
+
+    if a.cli_runs > 0 and "shadekit" in a.renderers:
+        t = time.perf_counter()
+        res["cli"] = time_cli(exe, a.cli_runs)
+        phases["cli_s"] = time.perf_counter() - t
+        log(f"whole CLI: {res['cli'].get('median_ms', res['cli'].get('error'))} ms")
+
+    if not a.no_pictures:
+        t = time.perf_counter()
+        res["pictures"] = {n: compare_pictures(n, f) for n, f in picture_files.items() if f}
+        phases["pictures_s"] = time.perf_counter() - t
+
+    res["machine"]["loadavg_end"] = [round(x, 2) for x in os.getloadavg()]
+    phases["total_s"] = time.perf_counter() - t_start
+    res["harness"] = {k: round(v, 1) for k, v in phases.items()}
+
+    md = header_md(res) + "\n\n" + tables(res) + "\n"
+    dest = Path(a.results) if a.results else (RESULTS if a.canonical else OUT)
+    dest.mkdir(parents=True, exist_ok=True)
+    (dest / "latest.json").write_text(json.dumps(res, indent=1) + "\n")
+    (dest / "latest.md").write_text(md)
+    print(md)
+    log(f"wrote {(dest / 'latest.md').relative_to(ROOT) if dest.is_relative_to(ROOT) else dest / 'latest.md'} "
+        f"and latest.json ({phases['total_s']:.0f} s)")
+    return 0
+
+
+def check_case(case, notes):
+    """Cross-checks: every renderer drew the scene's triangle count."""
+    for r in ["shadekit", "threejs"]:
+        x = case.get(r)
+        if x and "error" not in x and x.get("triangles") not in (None, case["triangles"]):
+            notes.append(f"{case['scene']} {case['width']}x{case['height']}: {LABELS[r]} reports {x['triangles']} triangles, "
+                         f"the generator {case['triangles']}")
+
+
+def time_cli(exe, runs):
+    """The whole CLI, process start to written PNG: bunny at 512x512, median of `runs`."""
+    png = OUT / "cli-bunny.png"
+    cmd = [str(exe), "render", str(SCENES / "bunny.json"), "-o", str(png), "--size", "512x512"]
+    shown = "shadekit render bench/scenes/bunny.json -o bench/out/cli-bunny.png --size 512x512"
+    times = []
+    for _ in range(runs + 1):  # the first run warms the page cache, untimed
+        if png.exists():
+            png.unlink()
+        t = time.perf_counter()
+        r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        dt_ms = (time.perf_counter() - t) * 1000
+        if r.returncode != 0 or not png.is_file():
+            return {"command": shown, "error": r.stderr.decode(errors="replace").strip()[-300:] or "no PNG written"}
+        times.append(dt_ms)
+    times = times[1:]
+    return {"command": shown, "runs": runs, "median_ms": round(statistics.median(times), 3),
+            "min_ms": round(min(times), 3), "max_ms": round(max(times), 3)}
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main(sys.argv[1:]))
+    except HarnessError as e:
+        log(f"bench/run: {e}")
+        sys.exit(2)
+    except KeyboardInterrupt:
+        sys.exit(130)
