@@ -16,6 +16,7 @@ pub use auto_camera::auto_camera;
 use crate::image::{Aov, FloatLayer, Frame, Pixels, RenderReport, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 use crate::raster::bin::Bins;
 use crate::raster::tile::{TileVisibility, NO_TRIANGLE};
+use crate::raster::TILE_SIZE;
 use crate::scene::Scene;
 use prepare::Prepared;
 use rayon::prelude::*;
@@ -57,16 +58,19 @@ pub fn render(scene: &Scene, options: &RenderOptions) -> Result<Frame, RenderErr
     Ok(Renderer::new(scene, options.clone())?.render())
 }
 
-/// One tile's finished pixels.
-struct TileOutput {
-    rect: [u32; 4],
-    color: Vec<u8>,
-    /// Per requested AOV: RGB8 bytes or 16-bit values.
-    aovs: Vec<Pixels>,
-    floats: Vec<Vec<f32>>,
-    /// View-space depth, one float per pixel (with `floats`).
-    depth: Vec<f32>,
-    non_finite: Vec<(u32, u32)>,
+/// One row of tiles' share of the frame's buffers (rows `y0 .. y0 + TILE_SIZE`).
+struct Band<'f> {
+    y0: u32,
+    color: &'f mut [u8],
+    /// Per requested AOV, in the order of `RenderOptions::aovs`.
+    aovs: Vec<BandPixels<'f>>,
+    /// The float layers (with the depth layer last), when asked for.
+    floats: Vec<&'f mut [f32]>,
+}
+
+enum BandPixels<'f> {
+    Rgb8(&'f mut [u8]),
+    Gray16(&'f mut [u16]),
 }
 
 /// How many triangle set-ups a tile keeps (round-robin replacement).
@@ -117,32 +121,104 @@ impl<'s> Renderer<'s> {
 
     fn render_frame(&self) -> Frame {
         let p = &self.prepared;
-        let (w, h) = (p.width, p.height);
+        let (w, h) = (p.width as usize, p.height as usize);
         let pass = p.geometry_pass();
-        let bins = Bins::new(&pass.triangles, w, h);
-        let tiles: Vec<TileOutput> = (0..bins.lists.len())
-            .into_par_iter()
-            .map(|i| self.render_tile(&pass, &bins.lists[i], bins.tile_rect(i, w, h)))
+        let bins = Bins::new(&pass.triangles, p.width, p.height);
+        let mut frame = Frame {
+            width: p.width,
+            height: p.height,
+            color: vec![0u8; w * h * 3],
+            aovs: self
+                .options
+                .aovs
+                .iter()
+                .map(|a| {
+                    (
+                        *a,
+                        if *a == Aov::Depth {
+                            Pixels::Gray16(vec![0; w * h])
+                        } else {
+                            Pixels::Rgb8(vec![0; w * h * 3])
+                        },
+                    )
+                })
+                .collect(),
+            float_layers: if self.options.float_layers {
+                let mut layers: Vec<FloatLayer> = FLOAT_LAYERS
+                    .iter()
+                    .map(|(name, channels)| FloatLayer { name, channels, data: vec![0.0; w * h * 3] })
+                    .collect();
+                layers.push(FloatLayer { name: "depth", channels: &["Z"], data: vec![0.0; w * h] });
+                layers
+            } else {
+                Vec::new()
+            },
+            report: RenderReport::default(),
+        };
+        // A band is one row of tiles: a contiguous run of image rows in every buffer, so the
+        // bands render in parallel straight into the frame.
+        let rows = TILE_SIZE as usize;
+        let mut bands: Vec<Band> = frame
+            .color
+            .chunks_mut(rows * w * 3)
+            .enumerate()
+            .map(|(i, color)| Band { y0: (i * rows) as u32, color, aovs: Vec::new(), floats: Vec::new() })
             .collect();
-        self.stitch(tiles)
+        for (_, pixels) in frame.aovs.iter_mut() {
+            match pixels {
+                Pixels::Rgb8(d) => {
+                    d.chunks_mut(rows * w * 3).zip(&mut bands).for_each(|(c, b)| b.aovs.push(BandPixels::Rgb8(c)))
+                }
+                Pixels::Gray16(d) => {
+                    d.chunks_mut(rows * w).zip(&mut bands).for_each(|(c, b)| b.aovs.push(BandPixels::Gray16(c)))
+                }
+            }
+        }
+        for layer in frame.float_layers.iter_mut() {
+            let n = layer.channels.len();
+            layer.data.chunks_mut(rows * w * n).zip(&mut bands).for_each(|(c, b)| b.floats.push(c));
+        }
+        let tiles_x = bins.tiles_x as usize;
+        let non_finite: Vec<Vec<(u32, u32)>> = bands
+            .into_par_iter()
+            .enumerate()
+            .map(|(ty, mut band)| {
+                let mut non_finite = Vec::new();
+                for tx in 0..tiles_x {
+                    let i = ty * tiles_x + tx;
+                    self.render_tile(
+                        &pass,
+                        &bins.lists[i],
+                        bins.tile_rect(i, p.width, p.height),
+                        &mut band,
+                        &mut non_finite,
+                    );
+                }
+                non_finite
+            })
+            .collect();
+        for pixel in non_finite.into_iter().flatten() {
+            frame.report.non_finite_pixels += 1;
+            if frame.report.non_finite_examples.len() < 16 {
+                frame.report.non_finite_examples.push(pixel);
+            }
+        }
+        frame
     }
 
-    fn render_tile(&self, pass: &geometry_pass::GeometryPass, list: &[u32], rect: [u32; 4]) -> TileOutput {
+    /// Rasterizes, shades and resolves one tile into its band of the frame.
+    fn render_tile(
+        &self,
+        pass: &geometry_pass::GeometryPass,
+        list: &[u32],
+        rect: [u32; 4],
+        band: &mut Band,
+        non_finite: &mut Vec<(u32, u32)>,
+    ) {
         let p = &self.prepared;
         let vis = TileVisibility::rasterize(&pass.triangles, list, rect);
-        let n = vis.triangle.len();
+        let stride = p.width as usize;
         let aovs = &self.options.aovs;
-        let mut out = TileOutput {
-            rect,
-            color: Vec::with_capacity(n * 3),
-            aovs: aovs
-                .iter()
-                .map(|a| if *a == Aov::Depth { Pixels::Gray16(vec![0; n]) } else { Pixels::Rgb8(vec![0; n * 3]) })
-                .collect(),
-            floats: if self.options.float_layers { vec![vec![0.0; n * 3]; FLOAT_LAYERS.len()] } else { Vec::new() },
-            depth: if self.options.float_layers { vec![0.0; n] } else { Vec::new() },
-            non_finite: Vec::new(),
-        };
         let background = p.background_bytes();
         let background_linear = p.background_linear();
         // The last few triangles' shading set-ups: pixels come in runs of the same triangle,
@@ -152,10 +228,12 @@ impl<'s> Renderer<'s> {
         for (i, &id) in vis.triangle.iter().enumerate() {
             let px = rect[0] + i as u32 % vis.width;
             let py = rect[1] + i as u32 / vis.width;
+            // Index of the pixel in the band's buffers.
+            let at = (py - band.y0) as usize * stride + px as usize;
             if id == NO_TRIANGLE {
-                out.color.extend_from_slice(&background);
-                if let Some(rgb) = out.floats.first_mut() {
-                    rgb[i * 3..i * 3 + 3].copy_from_slice(&background_linear.to_array());
+                band.color[at * 3..at * 3 + 3].copy_from_slice(&background);
+                if let Some(rgb) = band.floats.first_mut() {
+                    rgb[at * 3..at * 3 + 3].copy_from_slice(&background_linear.to_array());
                 }
                 continue;
             }
@@ -174,85 +252,26 @@ impl<'s> Renderer<'s> {
             };
             let sample = p.shade_pixel(&shaders[slot], px, py);
             let r = p.resolve(&sample);
-            out.color.extend_from_slice(&r.color);
+            band.color[at * 3..at * 3 + 3].copy_from_slice(&r.color);
             if !r.finite {
-                out.non_finite.push((px, py));
+                non_finite.push((px, py));
                 continue;
             }
-            for (aov, pixels) in aovs.iter().zip(out.aovs.iter_mut()) {
+            for (aov, pixels) in aovs.iter().zip(band.aovs.iter_mut()) {
                 match (p.resolve_aov(*aov, &sample), pixels) {
-                    (AovValue::Rgb(rgb), Pixels::Rgb8(d)) => d[i * 3..i * 3 + 3].copy_from_slice(&rgb),
-                    (AovValue::Gray16(v), Pixels::Gray16(d)) => d[i] = v,
+                    (AovValue::Rgb(rgb), BandPixels::Rgb8(d)) => d[at * 3..at * 3 + 3].copy_from_slice(&rgb),
+                    (AovValue::Gray16(v), BandPixels::Gray16(d)) => d[at] = v,
                     _ => unreachable!("AOV buffers are allocated by kind"),
                 }
             }
-            if !out.floats.is_empty() {
+            if !band.floats.is_empty() {
                 let c = &sample.components;
                 let values = [r.linear, c.ambient, c.diffuse, c.specular, c.emissive, sample.normal];
-                for (layer, v) in out.floats.iter_mut().zip(values) {
-                    layer[i * 3..i * 3 + 3].copy_from_slice(&v.to_array());
+                for (layer, v) in band.floats.iter_mut().zip(values) {
+                    layer[at * 3..at * 3 + 3].copy_from_slice(&v.to_array());
                 }
-                out.depth[i] = sample.view_depth;
+                band.floats[FLOAT_LAYERS.len()][at] = sample.view_depth;
             }
         }
-        out
-    }
-
-    /// Copies tiles into full-frame buffers in tile order.
-    fn stitch(&self, tiles: Vec<TileOutput>) -> Frame {
-        let (w, h) = (self.prepared.width as usize, self.prepared.height as usize);
-        let mut color = vec![0u8; w * h * 3];
-        let mut aovs: Vec<(Aov, Pixels)> = self
-            .options
-            .aovs
-            .iter()
-            .map(|a| {
-                (*a, if *a == Aov::Depth { Pixels::Gray16(vec![0; w * h]) } else { Pixels::Rgb8(vec![0; w * h * 3]) })
-            })
-            .collect();
-        let layers = if self.options.float_layers { FLOAT_LAYERS.len() } else { 0 };
-        let mut floats: Vec<Vec<f32>> = vec![vec![0.0; w * h * 3]; layers];
-        let mut depth: Vec<f32> = if layers > 0 { vec![0.0; w * h] } else { Vec::new() };
-        let mut report = RenderReport::default();
-        for t in tiles {
-            let [x0, y0, x1, y1] = t.rect.map(|v| v as usize);
-            let tw = x1 - x0 + 1;
-            for row in 0..=(y1 - y0) {
-                let dst = (y0 + row) * w + x0;
-                let src = row * tw;
-                color[dst * 3..(dst + tw) * 3].copy_from_slice(&t.color[src * 3..(src + tw) * 3]);
-                for ((_, full), part) in aovs.iter_mut().zip(&t.aovs) {
-                    match (full, part) {
-                        (Pixels::Rgb8(f), Pixels::Rgb8(p)) => {
-                            f[dst * 3..(dst + tw) * 3].copy_from_slice(&p[src * 3..(src + tw) * 3])
-                        }
-                        (Pixels::Gray16(f), Pixels::Gray16(p)) => f[dst..dst + tw].copy_from_slice(&p[src..src + tw]),
-                        _ => unreachable!("tile and frame AOV kinds match"),
-                    }
-                }
-                for (full, part) in floats.iter_mut().zip(&t.floats) {
-                    full[dst * 3..(dst + tw) * 3].copy_from_slice(&part[src * 3..(src + tw) * 3]);
-                }
-                if !depth.is_empty() {
-                    depth[dst..dst + tw].copy_from_slice(&t.depth[src..src + tw]);
-                }
-            }
-            report.non_finite_pixels += t.non_finite.len() as u64;
-            for px in t.non_finite {
-                if report.non_finite_examples.len() < 16 {
-                    report.non_finite_examples.push(px);
-                }
-            }
-        }
-        report.non_finite_examples.sort_by_key(|&(x, y)| (y, x));
-        let mut float_layers: Vec<FloatLayer> = FLOAT_LAYERS
-            .iter()
-            .zip(floats)
-            .map(|((name, channels), data)| FloatLayer { name, channels, data })
-            .collect();
-        if !depth.is_empty() {
-            float_layers.push(FloatLayer { name: "depth", channels: &["Z"], data: depth });
-        }
-        Frame { width: w as u32, height: h as u32, color, aovs, float_layers, report }
     }
 }
