@@ -2,8 +2,9 @@
 //!
 //! [`Renderer::new`] does the per-scene work once (draw list, view-space lights, materials in
 //! the model's colour space); [`Renderer::render`] runs a frame: the geometry pass (vertex,
-//! clip, setup), binning, then tiles in parallel — visibility, shading of each visible pixel,
-//! resolve — and stitches the tiles in a fixed order.
+//! clip, setup), binning, then bands of tiles in parallel — visibility, shading of each
+//! visible pixel, resolve — each band writing its own rows of the frame, so the result does not
+//! depend on which thread rendered what.
 
 mod auto_camera;
 mod geometry_pass;
@@ -76,6 +77,7 @@ enum BandPixels<'f> {
 /// How many triangle set-ups a tile keeps (round-robin replacement).
 const SHADER_CACHE: usize = 4;
 
+/// The EXR's float layers besides depth: the final colour, the four terms, the normal.
 const FLOAT_LAYERS: [(&str, &[&str]); 6] = [
     ("rgb", &["R", "G", "B"]),
     ("ambient", &["R", "G", "B"]),
