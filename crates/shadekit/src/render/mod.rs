@@ -227,9 +227,8 @@ impl<'s> Renderer<'s> {
         // interleaved at edges.
         let mut shaders: Vec<pixel::TriangleShader> = Vec::with_capacity(SHADER_CACHE);
         let mut next_slot = 0;
-        for (i, &id) in vis.triangle.iter().enumerate() {
-            let px = rect[0] + i as u32 % vis.width;
-            let py = rect[1] + i as u32 / vis.width;
+        let pixels = (rect[1]..=rect[3]).flat_map(|py| (rect[0]..=rect[2]).map(move |px| (px, py)));
+        for ((px, py), &id) in pixels.zip(&vis.triangle) {
             // Index of the pixel in the band's buffers.
             let at = (py - band.y0) as usize * stride + px as usize;
             if id == NO_TRIANGLE {
