@@ -15,6 +15,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import * as THREE from 'three';
+import { assignUuids, hashString, mulberry32 } from './lib/determinism.mjs';
 
 const HERE = path.dirname(fileURLToPath(import.meta.url));
 const W = 640;
@@ -23,22 +24,7 @@ const DEG = Math.PI / 180;
 
 // ---------------------------------------------------------------- helpers
 
-function mulberry32(seed) {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
-function hashString(s) {
-  let h = 2166136261;
-  for (let i = 0; i < s.length; i++) h = Math.imul(h ^ s.charCodeAt(i), 16777619);
-  return h >>> 0;
-}
 
 function newScene(background) {
   const scene = new THREE.Scene();
@@ -751,26 +737,6 @@ def('empty', 0x336699, (s) => {
 
 // ---------------------------------------------------------------- output
 
-/** Deterministic uuid-shaped strings for every object, geometry and material of a scene. */
-function assignUuids(scene, seed) {
-  const rnd = mulberry32(seed);
-  const hex = (n) => Array.from({ length: n }, () => Math.floor(rnd() * 16).toString(16)).join('');
-  const uuid = () => `${hex(8)}-${hex(4)}-4${hex(3)}-${'89ab'[Math.floor(rnd() * 4)]}${hex(3)}-${hex(12)}`.toUpperCase();
-  const seen = new Set();
-  const give = (o) => {
-    if (o && !seen.has(o)) {
-      seen.add(o);
-      o.uuid = uuid();
-    }
-  };
-  scene.traverse((o) => {
-    give(o);
-    if (o.target) give(o.target);
-    if (o.shadow && o.shadow.camera) give(o.shadow.camera);
-    if (o.geometry) give(o.geometry);
-    for (const m of [].concat(o.material || [])) give(m);
-  });
-}
 
 /** JSON with objects indented and arrays of numbers on one line. */
 function stringify(value, indent = '') {

@@ -26,6 +26,7 @@ import path from 'node:path';
 import crypto from 'node:crypto';
 import { fileURLToPath } from 'node:url';
 import * as THREE from 'three';
+import { assignUuids, hashString, mulberry32 } from '../../parity/lib/determinism.mjs';
 import bunny from 'bunny';
 
 const HERE = path.dirname(fileURLToPath(import.meta.url));
@@ -36,22 +37,7 @@ export const CAMERAS = { 'camera-1x1': 1, 'camera-16x9': 16 / 9 };
 
 // ---------------------------------------------------------------- helpers
 
-function mulberry32(seed) {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
-function hashString(s) {
-  let h = 2166136261;
-  for (let i = 0; i < s.length; i++) h = Math.imul(h ^ s.charCodeAt(i), 16777619);
-  return h >>> 0;
-}
 
 /**
  * The two cameras, framing a bounding sphere (centre c, radius r) from direction `dir`, plus the
@@ -284,25 +270,6 @@ export const SCENE_NAMES = Object.keys(SCENES);
 
 // ---------------------------------------------------------------- building
 
-function assignUuids(scene, seed) {
-  const rnd = mulberry32(seed);
-  const hex = (n) => Array.from({ length: n }, () => Math.floor(rnd() * 16).toString(16)).join('');
-  const uuid = () => `${hex(8)}-${hex(4)}-4${hex(3)}-${'89ab'[Math.floor(rnd() * 4)]}${hex(3)}-${hex(12)}`.toUpperCase();
-  const seen = new Set();
-  const give = (o) => {
-    if (o && !seen.has(o)) {
-      seen.add(o);
-      o.uuid = uuid();
-    }
-  };
-  scene.traverse((o) => {
-    give(o);
-    if (o.target) give(o.target);
-    if (o.shadow && o.shadow.camera) give(o.shadow.camera);
-    if (o.geometry) give(o.geometry);
-    for (const m of [].concat(o.material || [])) give(m);
-  });
-}
 
 function build(name) {
   const d = SCENES[name];
