@@ -6,6 +6,14 @@
 //! All of them share one [`Ctx`] that carries the file (for the path policy) and the running
 //! totals that the [`Limits`] bound (vertices, triangles, nodes), so every size is checked before
 //! the memory for it is allocated.
+//!
+//! Where DESIGN.md's table gives no range, values that three.js would accept but that can only
+//! be mistakes are refused, naming the field: negative light intensities, `emissiveIntensity`,
+//! `shininess` or `toneMappingExposure`; `opacity`, `roughness` and `metalness` outside [0, 1];
+//! a camera `near` ≤ 0 or `zoom` ≤ 0; `lookAt` equal to the camera position, or `up` zero; an
+//! orthographic camera with `left == right` or `top == bottom`; a directional or spot light on
+//! its own target; a zero scale component; a zero normal given in a file; segment counts of 0
+//! where three.js would divide by zero; `computeNormals` together with given `normals`.
 
 mod geometry;
 mod materials;
