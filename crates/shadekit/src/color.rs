@@ -31,11 +31,6 @@ pub fn srgb_to_linear_rgb(c: Rgb) -> Rgb {
     Vec3::new(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z))
 }
 
-/// Encodes each channel of a linear triple.
-pub fn linear_to_srgb_rgb(c: Rgb) -> Rgb {
-    Vec3::new(linear_to_srgb(c.x), linear_to_srgb(c.y), linear_to_srgb(c.z))
-}
-
 /// The 8-bit quantisation used everywhere: clip to [0, 1], then `floor(255·c + 0.5)`.
 /// A non-finite value quantises to 0 (the renderer counts such pixels separately).
 pub fn quantize_u8(c: f32) -> u8 {

@@ -33,20 +33,10 @@ impl Components {
     pub const ZERO: Components =
         Components { ambient: Vec3::ZERO, diffuse: Vec3::ZERO, specular: Vec3::ZERO, emissive: Vec3::ZERO };
 
-    /// `ambient + diffuse + specular + emitted`, in this order (three.js's summation order).
+    /// The sum in three.js's order, `directDiffuse + indirectDiffuse + directSpecular + emissive`
+    /// (diffuse + ambient + specular + emitted), so the f32 rounding matches the shader's.
     pub fn sum(&self) -> Vec3 {
         self.diffuse + self.ambient + self.specular + self.emissive
-    }
-
-    /// Weighted sum of three vertex results (Gouraud interpolation).
-    pub fn blend(c: &[Components; 3], w: [f32; 3]) -> Components {
-        let mix = |f: fn(&Components) -> Vec3| f(&c[0]) * w[0] + f(&c[1]) * w[1] + f(&c[2]) * w[2];
-        Components {
-            ambient: mix(|c| c.ambient),
-            diffuse: mix(|c| c.diffuse),
-            specular: mix(|c| c.specular),
-            emissive: mix(|c| c.emissive),
-        }
     }
 }
 
