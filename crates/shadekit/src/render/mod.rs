@@ -186,6 +186,7 @@ impl<'s> Renderer<'s> {
             .enumerate()
             .map(|(ty, mut band)| {
                 let mut non_finite = Vec::new();
+                let mut batch = Box::<pixel::PixelBatch>::default();
                 for tx in 0..tiles_x {
                     let i = ty * tiles_x + tx;
                     self.render_tile(
@@ -193,6 +194,7 @@ impl<'s> Renderer<'s> {
                         &bins.lists[i],
                         bins.tile_rect(i, p.width, p.height),
                         &mut band,
+                        &mut batch,
                         &mut non_finite,
                     );
                 }
@@ -215,12 +217,12 @@ impl<'s> Renderer<'s> {
         list: &[u32],
         rect: [u32; 4],
         band: &mut Band,
+        batch: &mut pixel::PixelBatch,
         non_finite: &mut Vec<(u32, u32)>,
     ) {
         let p = &self.prepared;
         let vis = TileVisibility::rasterize(&pass.triangles, list, rect);
         let stride = p.width as usize;
-        let aovs = &self.options.aovs;
         let background = p.background_bytes();
         let background_linear = p.background_linear();
         // The last few triangles' shading set-ups: pixels come in runs of the same triangle,
@@ -228,10 +230,10 @@ impl<'s> Renderer<'s> {
         let mut shaders: Vec<pixel::TriangleShader> = Vec::with_capacity(SHADER_CACHE);
         let mut next_slot = 0;
         let pixels = (rect[1]..=rect[3]).flat_map(|py| (rect[0]..=rect[2]).map(move |px| (px, py)));
+        batch.clear();
         for ((px, py), &id) in pixels.zip(&vis.triangle) {
-            // Index of the pixel in the band's buffers.
-            let at = (py - band.y0) as usize * stride + px as usize;
             if id == NO_TRIANGLE {
+                let at = (py - band.y0) as usize * stride + px as usize;
                 band.color[at * 3..at * 3 + 3].copy_from_slice(&background);
                 if let Some(rgb) = band.floats.first_mut() {
                     rgb[at * 3..at * 3 + 3].copy_from_slice(&background_linear.to_array());
@@ -251,15 +253,31 @@ impl<'s> Renderer<'s> {
                     slot
                 }
             };
-            let sample = p.shade_pixel(&shaders[slot], px, py);
-            let r = p.resolve(&sample);
+            p.gather_pixel(&shaders[slot], px, py, batch);
+            if batch.is_full() {
+                self.write_batch(batch, band, non_finite);
+            }
+        }
+        self.write_batch(batch, band, non_finite);
+    }
+
+    /// Finishes the shading of a batch of pixels, resolves them into the band and empties it.
+    fn write_batch(&self, batch: &mut pixel::PixelBatch, band: &mut Band, non_finite: &mut Vec<(u32, u32)>) {
+        let p = &self.prepared;
+        p.finish_batch(batch);
+        let stride = p.width as usize;
+        let aovs = &self.options.aovs;
+        for (&(px, py), sample) in batch.pixels.iter().zip(&batch.samples).take(batch.len) {
+            // Index of the pixel in the band's buffers.
+            let at = (py - band.y0) as usize * stride + px as usize;
+            let r = p.resolve(sample);
             band.color[at * 3..at * 3 + 3].copy_from_slice(&r.color);
             if !r.finite {
                 non_finite.push((px, py));
                 continue;
             }
             for (aov, pixels) in aovs.iter().zip(band.aovs.iter_mut()) {
-                match (p.resolve_aov(*aov, &sample), pixels) {
+                match (p.resolve_aov(*aov, sample), pixels) {
                     (AovValue::Rgb(rgb), BandPixels::Rgb8(d)) => d[at * 3..at * 3 + 3].copy_from_slice(&rgb),
                     (AovValue::Gray16(v), BandPixels::Gray16(d)) => d[at] = v,
                     _ => unreachable!("AOV buffers are allocated by kind"),
@@ -274,5 +292,6 @@ impl<'s> Renderer<'s> {
                 band.floats[FLOAT_LAYERS.len()][at] = sample.view_depth;
             }
         }
+        batch.clear();
     }
 }

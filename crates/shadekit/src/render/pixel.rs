@@ -15,10 +15,12 @@ use super::prepare::{Draw, Mode, Prepared};
 use crate::raster::setup::RasterTriangle;
 use crate::raster::SUBPIXEL_ONE;
 use crate::scene::LightingModel;
-use crate::shading::{shade, Components, SurfaceMaterial, SurfacePoint};
+use crate::shading::lanes::{shade_lanes, Lanes, BATCH};
+use crate::shading::{Components, SurfaceMaterial, SurfacePoint};
 use glam::Vec3;
 
 /// What shading a pixel produced, before resolve.
+#[derive(Clone, Copy)]
 pub struct Sample {
     pub components: Components,
     /// Unit view-space shading normal.
@@ -136,8 +138,10 @@ impl Prepared<'_> {
         }
     }
 
-    /// Shades pixel (px, py) of the triangle `s` was set up for.
-    pub fn shade_pixel(&self, s: &TriangleShader, px: u32, py: u32) -> Sample {
+    /// Starts shading pixel (px, py) of the triangle `s` was set up for: interpolates its
+    /// inputs and either finishes the sample (unlit, Gouraud, textbook flat) or queues the
+    /// lighting in `batch`'s lanes, done for the whole batch by [`Prepared::finish_batch`].
+    pub fn gather_pixel(&self, s: &TriangleShader, px: u32, py: u32, batch: &mut PixelBatch) {
         let x = px as f32 - s.origin.0 as f32;
         let y = py as f32 - s.origin.1 as f32;
         let inv = 1.0 / s.divisor.at(x, y);
@@ -149,14 +153,17 @@ impl Prepared<'_> {
             Some(c) => c.at(x, y) * inv,
             None => s.material.color,
         };
-        let lit = |normal: Vec3| {
+        let k = batch.len;
+        let mut lit = |normal: Vec3| {
             let point = SurfacePoint {
                 position,
                 normal,
                 view: view_vector(self.orthographic, position),
                 base_color: base_color(),
             };
-            (shade(self.model, s.material, &self.lights, &point), normal)
+            let lane = batch.lit.push(s.material, &point);
+            batch.lit_sample[lane] = k as u8;
+            (Components { emissive: s.material.emissive, ..Components::ZERO }, normal)
         };
         let (components, normal) = match s.draw.mode {
             Mode::Unlit => (Components { emissive: base_color(), ..Components::ZERO }, smooth_normal()),
@@ -174,6 +181,54 @@ impl Prepared<'_> {
             }
             Mode::Phong => lit(smooth_normal()),
         };
-        Sample { components, normal, view_depth: -position.z }
+        batch.samples[k] = Sample { components, normal, view_depth: -position.z };
+        batch.pixels[k] = (px, py);
+        batch.len += 1;
+    }
+
+    /// Lights the batch's queued lanes and puts their terms into their samples.
+    pub fn finish_batch(&self, batch: &mut PixelBatch) {
+        let lit = &mut batch.lit;
+        if lit.len > 0 {
+            shade_lanes(self.model, &self.lights, lit);
+        }
+        for lane in 0..lit.len {
+            let sample = &mut batch.samples[batch.lit_sample[lane] as usize];
+            sample.components = lit.components(lane, sample.components.emissive);
+        }
+    }
+}
+
+/// Up to [`BATCH`] pixels on their way through shading: their samples, and the lanes of
+/// those that still need lighting.
+pub struct PixelBatch {
+    pub len: usize,
+    pub pixels: [(u32, u32); BATCH],
+    pub samples: [Sample; BATCH],
+    lit: Lanes<BATCH>,
+    /// Which sample each lit lane belongs to.
+    lit_sample: [u8; BATCH],
+}
+
+impl Default for PixelBatch {
+    fn default() -> Self {
+        PixelBatch {
+            len: 0,
+            pixels: [(0, 0); BATCH],
+            samples: [Sample { components: Components::ZERO, normal: Vec3::ZERO, view_depth: 0.0 }; BATCH],
+            lit: Lanes::default(),
+            lit_sample: [0; BATCH],
+        }
+    }
+}
+
+impl PixelBatch {
+    pub fn is_full(&self) -> bool {
+        self.len == BATCH
+    }
+
+    pub fn clear(&mut self) {
+        self.len = 0;
+        self.lit.len = 0;
     }
 }

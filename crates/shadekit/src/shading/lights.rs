@@ -74,27 +74,63 @@ pub enum Falloff {
 impl Falloff {
     #[inline]
     pub fn at(&self, d: f32) -> f32 {
-        match *self {
-            Falloff::Physical { distance, decay } => {
-                // The common exponents exactly, the rest through powf.
-                let d_decay = match decay {
-                    0.0 => 1.0,
-                    1.0 => d,
-                    2.0 => d * d,
-                    _ => d.powf(decay),
-                };
-                let mut a = 1.0 / d_decay.max(0.01);
-                if distance > 0.0 {
-                    let r = d / distance;
-                    let w = (1.0 - r * r * r * r).clamp(0.0, 1.0);
-                    a *= w * w;
-                }
-                a
-            }
-            Falloff::Polynomial([kc, kl, kq]) => 1.0 / (kc + kl * d + kq * d * d),
-        }
+        with_attenuation!(*self, |attenuation| attenuation(d))
     }
 }
+
+/// threejs: `1 / max(d^decay, 0.01)`, times the window `clamp(1 − (d/distance)⁴, 0, 1)²` when
+/// `distance > 0` (selected, not branched on, so lane loops stay branch-free).
+#[inline(always)]
+pub(crate) fn physical_attenuation(d_decay: f32, d: f32, distance: f32) -> f32 {
+    let d_decay = if d_decay > 0.01 { d_decay } else { 0.01 }; // f32::max, NaN → 0.01
+    let a = 1.0 / d_decay;
+    let r = d / distance;
+    let w = (1.0 - r * r * r * r).clamp(0.0, 1.0);
+    if distance > 0.0 {
+        a * (w * w)
+    } else {
+        a
+    }
+}
+
+/// `textbook`: `1 / (k_c + k_l·d + k_q·d²)`.
+#[inline(always)]
+pub(crate) fn polynomial_attenuation([kc, kl, kq]: [f32; 3], d: f32) -> f32 {
+    1.0 / (kc + kl * d + kq * d * d)
+}
+
+/// Runs `$body` with `$att` bound to a closure `d ↦ attenuation at distance d` specialised to
+/// the falloff's kind, so the choice (and the common exponents 0, 1, 2, computed exactly
+/// rather than through `pow`) is made once per light, outside any loop over points.
+macro_rules! with_attenuation {
+    ($falloff:expr, |$att:ident| $body:expr) => {{
+        use crate::shading::lights::{physical_attenuation, polynomial_attenuation, Falloff};
+        use crate::shading::transcendental::pow;
+        match $falloff {
+            Falloff::Physical { distance, decay } if decay == 0.0 => {
+                let $att = |d: f32| physical_attenuation(1.0, d, distance);
+                $body
+            }
+            Falloff::Physical { distance, decay } if decay == 1.0 => {
+                let $att = |d: f32| physical_attenuation(d, d, distance);
+                $body
+            }
+            Falloff::Physical { distance, decay } if decay == 2.0 => {
+                let $att = |d: f32| physical_attenuation(d * d, d, distance);
+                $body
+            }
+            Falloff::Physical { distance, decay } => {
+                let $att = |d: f32| physical_attenuation(pow(d, decay), d, distance);
+                $body
+            }
+            Falloff::Polynomial(k) => {
+                let $att = |d: f32| polynomial_attenuation(k, d);
+                $body
+            }
+        }
+    }};
+}
+pub(crate) use with_attenuation;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointLight {

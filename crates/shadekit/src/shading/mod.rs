@@ -10,10 +10,12 @@
 //! * [`threejs`]: SHADING.md part T, what three.js r187's MeshLambert/MeshPhong shaders compute,
 //!   in linear light.
 
+pub mod lanes;
 pub mod lights;
 pub mod textbook;
 pub mod threejs;
 pub mod tonemap;
+pub mod transcendental;
 
 pub use lights::{LightSet, SurfaceMaterial};
 
@@ -62,11 +64,15 @@ pub fn shade(model: LightingModel, material: &SurfaceMaterial, lights: &LightSet
 }
 
 /// GLSL `smoothstep`, with three.js's hard step when both edges are equal (SHADING.md §T2.5).
-#[inline]
+/// Both branches are evaluated and one selected, so a loop over points stays branch-free.
+#[inline(always)]
 pub(crate) fn spot_factor(cone_cos: f32, penumbra_cos: f32, c: f32) -> f32 {
-    if penumbra_cos <= cone_cos {
-        return if c > cone_cos { 1.0 } else { 0.0 };
-    }
+    let hard = if c > cone_cos { 1.0 } else { 0.0 };
     let t = ((c - cone_cos) / (penumbra_cos - cone_cos)).clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
+    let smooth = t * t * (3.0 - 2.0 * t);
+    if penumbra_cos <= cone_cos {
+        hard
+    } else {
+        smooth
+    }
 }

@@ -8,64 +8,82 @@
 //! ```
 //! Nothing is decoded, encoded or clamped here; resolve clips the sum per channel.
 
-use super::lights::{LightSet, SurfaceMaterial};
+use super::lanes::{shade_one, Lanes, Soa3};
+use super::lights::{with_attenuation, LightSet, SurfaceMaterial};
+use super::transcendental::pow;
 use super::{spot_factor, Components, SurfacePoint};
-use crate::scene::MaterialKind;
+use crate::scene::{LightingModel, MaterialKind};
 use glam::Vec3;
 
-/// One light's `(diffuse, specular)` for unit `l` toward it (nothing where N·L ≤ 0).
+/// Adds lane `i`'s share of one light, unit `l` toward it (nothing where N·L ≤ 0, or where
+/// `on` is false: outside a spot's cone).
 #[inline(always)]
-fn direct(m: &SurfaceMaterial, p: &SurfacePoint, l: Vec3, radiance: Vec3) -> (Vec3, Vec3) {
-    let n = p.normal;
+fn add_direct<const N: usize>(b: &mut Lanes<N>, i: usize, l: Vec3, radiance: Vec3, on: bool) {
+    let (n, v) = (b.normal.get(i), b.view.get(i));
     let nl = n.dot(l);
-    if nl <= 0.0 {
-        return (Vec3::ZERO, Vec3::ZERO);
+    let diffuse = b.kd[i] * b.base_color.get(i) * radiance * nl;
+    let r = 2.0 * nl * n - l;
+    let rv = r.dot(v);
+    let rv = if rv > 0.0 { rv } else { 0.0 }; // f32::max(rv, 0), NaN → 0
+    let lobe = b.ks[i] * b.specular_color.get(i) * radiance * pow(rv, b.shininess[i]);
+    let specular = if b.has_specular[i] { lobe } else { Vec3::ZERO };
+    let lit = on && (nl > 0.0 || nl.is_nan()); // the scalar rule is `nl <= 0 → nothing`
+    let (dd, ds) = (b.diffuse.get(i), b.specular.get(i));
+    b.diffuse.set(i, if lit { dd + diffuse } else { dd });
+    b.specular.set(i, if lit { ds + specular } else { ds });
+}
+
+/// The kernel: lights outside (directional, point, spot, as the lecture lists them), lanes
+/// inside.
+#[inline(always)]
+pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>) {
+    // The ambient light: the ambient sum plus each hemisphere.
+    for i in 0..N {
+        b.ambient.set(i, lights.ambient);
     }
-    let diffuse = m.kd * p.base_color * radiance * nl;
-    let specular = if m.kind == MaterialKind::Phong {
-        let r = 2.0 * nl * n - l;
-        let rv = r.dot(p.view).max(0.0);
-        m.ks * m.specular * radiance * rv.powf(m.shininess)
-    } else {
-        Vec3::ZERO
-    };
-    (diffuse, specular)
+    for h in &lights.hemispheres {
+        for i in 0..N {
+            let w = 0.5 * b.normal.get(i).dot(h.direction) + 0.5;
+            b.ambient.set(i, b.ambient.get(i) + h.ground.lerp(h.sky, w));
+        }
+    }
+    b.diffuse = Soa3::ZERO;
+    b.specular = Soa3::ZERO;
+    for d in &lights.directionals {
+        for i in 0..N {
+            add_direct(b, i, d.direction, d.color, true);
+        }
+    }
+    for pt in &lights.points {
+        with_attenuation!(pt.falloff, |attenuation| {
+            for i in 0..N {
+                let to_light = pt.position - b.position.get(i);
+                let dist = to_light.length();
+                add_direct(b, i, to_light / dist, pt.color * attenuation(dist), true);
+            }
+        });
+    }
+    for s in &lights.spots {
+        with_attenuation!(s.falloff, |attenuation| {
+            for i in 0..N {
+                let to_light = s.position - b.position.get(i);
+                let dist = to_light.length();
+                let l = to_light / dist;
+                let cone = spot_factor(s.cone_cos, s.penumbra_cos, l.dot(s.direction));
+                add_direct(b, i, l, s.color * attenuation(dist) * cone, cone > 0.0);
+            }
+        });
+    }
+    for i in 0..N {
+        b.ambient.set(i, b.ka[i] * b.base_color.get(i) * b.ambient.get(i));
+    }
 }
 
 pub fn shade(m: &SurfaceMaterial, lights: &LightSet, p: &SurfacePoint) -> Components {
-    let base = p.base_color;
     if m.kind == MaterialKind::Basic {
-        return Components { emissive: base, ..Components::ZERO };
+        return Components { emissive: p.base_color, ..Components::ZERO };
     }
-    let mut ambient_light = lights.ambient;
-    for h in &lights.hemispheres {
-        let w = 0.5 * p.normal.dot(h.direction) + 0.5;
-        ambient_light += h.ground.lerp(h.sky, w);
-    }
-    let mut diffuse = Vec3::ZERO;
-    let mut specular = Vec3::ZERO;
-    let mut add = |(d, s): (Vec3, Vec3)| {
-        diffuse += d;
-        specular += s;
-    };
-    for d in &lights.directionals {
-        add(direct(m, p, d.direction, d.color));
-    }
-    for pt in &lights.points {
-        let to_light = pt.position - p.position;
-        let dist = to_light.length();
-        add(direct(m, p, to_light / dist, pt.color * pt.falloff.at(dist)));
-    }
-    for s in &lights.spots {
-        let to_light = s.position - p.position;
-        let dist = to_light.length();
-        let l = to_light / dist;
-        let cone = spot_factor(s.cone_cos, s.penumbra_cos, l.dot(s.direction));
-        if cone > 0.0 {
-            add(direct(m, p, l, s.color * s.falloff.at(dist) * cone));
-        }
-    }
-    Components { ambient: m.ka * base * ambient_light, diffuse, specular, emissive: m.emissive }
+    shade_one(LightingModel::Textbook, m, lights, p)
 }
 
 #[cfg(test)]

@@ -7,9 +7,11 @@
 //! [`Components`] as ambient = indirect diffuse, diffuse = direct diffuse,
 //! specular = direct specular, emissive = total emissive radiance.
 
-use super::lights::{LightSet, SurfaceMaterial};
-use super::{spot_factor, Components, SurfacePoint};
-use crate::scene::MaterialKind;
+use super::lanes::{shade_one, Lanes};
+use super::lights::{with_attenuation, LightSet, SurfaceMaterial};
+use super::transcendental::{exp2, pow};
+use super::{Components, SurfacePoint};
+use crate::scene::{LightingModel, MaterialKind};
 use glam::Vec3;
 
 const RECIPROCAL_PI: f32 = std::f32::consts::FRAC_1_PI;
@@ -17,7 +19,7 @@ const RECIPROCAL_PI: f32 = std::f32::consts::FRAC_1_PI;
 /// `F_Schlick(f0, f90 = 1, dotVH)` in three.js's exp2 form.
 #[inline(always)]
 fn fresnel(f0: Vec3, vh: f32) -> Vec3 {
-    let f = ((-5.55473 * vh - 6.98316) * vh).exp2();
+    let f = exp2((-5.55473 * vh - 6.98316) * vh);
     f0 * (1.0 - f) + Vec3::splat(f)
 }
 
@@ -27,65 +29,75 @@ fn blinn_phong(l: Vec3, v: Vec3, n: Vec3, specular: Vec3, shininess: f32) -> Vec
     let nh = n.dot(h).clamp(0.0, 1.0);
     let vh = v.dot(h).clamp(0.0, 1.0);
     let g = 0.25;
-    let d = RECIPROCAL_PI * (shininess * 0.5 + 1.0) * nh.powf(shininess);
+    let d = RECIPROCAL_PI * (shininess * 0.5 + 1.0) * pow(nh, shininess);
     fresnel(specular, vh) * (g * d)
 }
 
-/// One direct light's contribution, `(diffuse, specular)`, for unit `l` toward the light.
+/// Adds lane `i`'s share of one direct light (unit `l` toward it, `color` attenuated).
 #[inline(always)]
-fn direct(m: &SurfaceMaterial, p: &SurfacePoint, brdf_lambert: Vec3, l: Vec3, color: Vec3) -> (Vec3, Vec3) {
-    let nl = p.normal.dot(l).clamp(0.0, 1.0);
+fn add_direct<const N: usize>(b: &mut Lanes<N>, i: usize, l: Vec3, color: Vec3, on: bool) {
+    let (n, v) = (b.normal.get(i), b.view.get(i));
+    let nl = n.dot(l).clamp(0.0, 1.0);
     let irradiance = nl * color;
-    let specular = if m.kind == MaterialKind::Phong {
-        irradiance * blinn_phong(l, p.view, p.normal, m.specular, m.shininess)
-    } else {
-        Vec3::ZERO
-    };
-    (irradiance * brdf_lambert, specular)
+    let lobe = irradiance * blinn_phong(l, v, n, b.specular_color.get(i), b.shininess[i]);
+    let specular = if b.has_specular[i] { lobe } else { Vec3::ZERO };
+    let brdf_lambert = b.base_color.get(i) * RECIPROCAL_PI;
+    // `on` masks a light that does not reach this lane (outside a spot's cone).
+    let (dd, ds) = (b.diffuse.get(i), b.specular.get(i));
+    b.diffuse.set(i, if on { dd + irradiance * brdf_lambert } else { dd });
+    b.specular.set(i, if on { ds + specular } else { ds });
+}
+
+/// The kernel: lights outside (in three.js's order: point, spot, directional), lanes inside.
+#[inline(always)]
+pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>) {
+    b.diffuse = super::lanes::Soa3::ZERO;
+    b.specular = super::lanes::Soa3::ZERO;
+    for pt in &lights.points {
+        with_attenuation!(pt.falloff, |attenuation| {
+            for i in 0..N {
+                let lv = pt.position - b.position.get(i);
+                let d = lv.length();
+                add_direct(b, i, lv.normalize(), pt.color * attenuation(d), true);
+            }
+        });
+    }
+    for s in &lights.spots {
+        with_attenuation!(s.falloff, |attenuation| {
+            for i in 0..N {
+                let lv = s.position - b.position.get(i);
+                let d = lv.length();
+                let l = lv.normalize();
+                let cone = super::spot_factor(s.cone_cos, s.penumbra_cos, l.dot(s.direction));
+                add_direct(b, i, l, s.color * cone * attenuation(d), cone > 0.0);
+            }
+        });
+    }
+    for dl in &lights.directionals {
+        for i in 0..N {
+            add_direct(b, i, dl.direction, dl.color, true);
+        }
+    }
+    // Indirect diffuse: the ambient sum plus each hemisphere, then times the Lambert BRDF.
+    for i in 0..N {
+        b.ambient.set(i, lights.ambient);
+    }
+    for h in &lights.hemispheres {
+        for i in 0..N {
+            let w = 0.5 * b.normal.get(i).dot(h.direction) + 0.5;
+            b.ambient.set(i, b.ambient.get(i) + h.ground.lerp(h.sky, w));
+        }
+    }
+    for i in 0..N {
+        b.ambient.set(i, b.ambient.get(i) * (b.base_color.get(i) * RECIPROCAL_PI));
+    }
 }
 
 pub fn shade(m: &SurfaceMaterial, lights: &LightSet, p: &SurfacePoint) -> Components {
-    let diffuse_color = p.base_color;
     if m.kind == MaterialKind::Basic {
-        return Components { emissive: diffuse_color, ..Components::ZERO };
+        return Components { emissive: p.base_color, ..Components::ZERO };
     }
-    let brdf_lambert = diffuse_color * RECIPROCAL_PI;
-    let mut direct_diffuse = Vec3::ZERO;
-    let mut direct_specular = Vec3::ZERO;
-    for pt in &lights.points {
-        let lv = pt.position - p.position;
-        let d = lv.length();
-        let (dd, ds) = direct(m, p, brdf_lambert, lv.normalize(), pt.color * pt.falloff.at(d));
-        direct_diffuse += dd;
-        direct_specular += ds;
-    }
-    for s in &lights.spots {
-        let lv = s.position - p.position;
-        let d = lv.length();
-        let l = lv.normalize();
-        let cone = spot_factor(s.cone_cos, s.penumbra_cos, l.dot(s.direction));
-        if cone > 0.0 {
-            let (dd, ds) = direct(m, p, brdf_lambert, l, s.color * cone * s.falloff.at(d));
-            direct_diffuse += dd;
-            direct_specular += ds;
-        }
-    }
-    for dl in &lights.directionals {
-        let (dd, ds) = direct(m, p, brdf_lambert, dl.direction, dl.color);
-        direct_diffuse += dd;
-        direct_specular += ds;
-    }
-    let mut irradiance = lights.ambient;
-    for h in &lights.hemispheres {
-        let w = 0.5 * p.normal.dot(h.direction) + 0.5;
-        irradiance += h.ground.lerp(h.sky, w);
-    }
-    Components {
-        ambient: irradiance * brdf_lambert,
-        diffuse: direct_diffuse,
-        specular: direct_specular,
-        emissive: m.emissive,
-    }
+    shade_one(LightingModel::ThreeJs, m, lights, p)
 }
 
 #[cfg(test)]

@@ -1,0 +1,274 @@
+//! Many surface points shaded at once: the models' inputs and outputs as structure-of-arrays.
+//!
+//! The per-pixel cost of a frame is the lighting maths, and it is the same arithmetic for
+//! every point. [`Lanes`] holds `N` points column by column; the models' kernels loop over the
+//! lights outside and the points inside, with no branch that depends on a point, so the inner
+//! loops compile to SIMD instructions. Each lane runs exactly the scalar operations, in the
+//! same order, and only correctly rounded IEEE operations are used (no fused multiply-add, no
+//! approximate reciprocal, `pow`/`exp2` from [`super::transcendental`]), so a point's result
+//! does not depend on its lane, on the batch it is in, or on the CPU — the one-point `shade`
+//! functions are the same kernels with `N = 1`.
+//!
+//! [`shade_lanes`] picks the widest instruction set the CPU has at run time (AVX-512, AVX2,
+//! SSE4.1, else the x86-64 / target baseline); the results are the same bits with each.
+
+use super::lights::{LightSet, SurfaceMaterial};
+use super::{textbook, threejs, Components, SurfacePoint};
+use crate::scene::{LightingModel, MaterialKind};
+use glam::Vec3;
+
+/// Points per batch of the renderer.
+pub const BATCH: usize = 64;
+
+/// `N` vectors as three columns.
+#[derive(Clone, Copy, Debug)]
+pub struct Soa3<const N: usize> {
+    pub x: [f32; N],
+    pub y: [f32; N],
+    pub z: [f32; N],
+}
+
+impl<const N: usize> Soa3<N> {
+    pub const ZERO: Self = Soa3 { x: [0.0; N], y: [0.0; N], z: [0.0; N] };
+
+    #[inline(always)]
+    pub fn get(&self, i: usize) -> Vec3 {
+        Vec3::new(self.x[i], self.y[i], self.z[i])
+    }
+
+    #[inline(always)]
+    pub fn set(&mut self, i: usize, v: Vec3) {
+        self.x[i] = v.x;
+        self.y[i] = v.y;
+        self.z[i] = v.z;
+    }
+}
+
+/// `N` surface points with their materials (inputs) and the lit terms (outputs).
+///
+/// Lanes `len..N` hold stale values; the kernels compute them too (it keeps the loops
+/// branch-free) and the caller ignores them.
+#[derive(Clone, Debug)]
+pub struct Lanes<const N: usize> {
+    pub len: usize,
+    /// [`SurfacePoint`]'s fields.
+    pub position: Soa3<N>,
+    pub normal: Soa3<N>,
+    pub view: Soa3<N>,
+    pub base_color: Soa3<N>,
+    /// The material's specular colour, exponent and whether it has a specular lobe (Phong).
+    pub specular_color: Soa3<N>,
+    pub shininess: [f32; N],
+    pub has_specular: [bool; N],
+    /// The textbook model's coefficients.
+    pub ka: [f32; N],
+    pub kd: [f32; N],
+    pub ks: [f32; N],
+    /// Outputs: the lit terms (the emitted term is the material's, not computed here).
+    pub ambient: Soa3<N>,
+    pub diffuse: Soa3<N>,
+    pub specular: Soa3<N>,
+}
+
+impl<const N: usize> Default for Lanes<N> {
+    fn default() -> Self {
+        Lanes {
+            len: 0,
+            position: Soa3::ZERO,
+            normal: Soa3::ZERO,
+            view: Soa3::ZERO,
+            base_color: Soa3::ZERO,
+            specular_color: Soa3::ZERO,
+            shininess: [0.0; N],
+            has_specular: [false; N],
+            ka: [0.0; N],
+            kd: [0.0; N],
+            ks: [0.0; N],
+            ambient: Soa3::ZERO,
+            diffuse: Soa3::ZERO,
+            specular: Soa3::ZERO,
+        }
+    }
+}
+
+impl<const N: usize> Lanes<N> {
+    pub fn is_full(&self) -> bool {
+        self.len == N
+    }
+
+    /// Appends a point lit by a Lambert, Phong or Standard material; returns its lane.
+    #[inline]
+    pub fn push(&mut self, m: &SurfaceMaterial, p: &SurfacePoint) -> usize {
+        let i = self.len;
+        self.position.set(i, p.position);
+        self.normal.set(i, p.normal);
+        self.view.set(i, p.view);
+        self.base_color.set(i, p.base_color);
+        self.specular_color.set(i, m.specular);
+        self.shininess[i] = m.shininess;
+        self.has_specular[i] = m.kind == MaterialKind::Phong;
+        self.ka[i] = m.ka;
+        self.kd[i] = m.kd;
+        self.ks[i] = m.ks;
+        self.len += 1;
+        i
+    }
+
+    #[inline(always)]
+    pub fn point(&self, i: usize) -> SurfacePoint {
+        SurfacePoint {
+            position: self.position.get(i),
+            normal: self.normal.get(i),
+            view: self.view.get(i),
+            base_color: self.base_color.get(i),
+        }
+    }
+
+    /// Lane `i`'s result, with `emissive` as the emitted term.
+    #[inline]
+    pub fn components(&self, i: usize, emissive: Vec3) -> Components {
+        Components {
+            ambient: self.ambient.get(i),
+            diffuse: self.diffuse.get(i),
+            specular: self.specular.get(i),
+            emissive,
+        }
+    }
+}
+
+/// Shades every lane with `model` (the kernel compiled for the best instruction set here).
+pub fn shade_lanes(model: LightingModel, lights: &LightSet, lanes: &mut Lanes<BATCH>) {
+    match model {
+        LightingModel::Textbook => textbook_lanes(lights, lanes),
+        LightingModel::ThreeJs => threejs_lanes(lights, lanes),
+    }
+}
+
+#[multiversion::multiversion(targets(
+    "x86_64+avx512f+avx512vl+avx512dq+avx512bw+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
+    "x86_64+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
+    "x86_64+sse4.2",
+    "aarch64+neon",
+))]
+fn threejs_lanes(lights: &LightSet, lanes: &mut Lanes<BATCH>) {
+    threejs::shade_lanes(lights, lanes)
+}
+
+#[multiversion::multiversion(targets(
+    "x86_64+avx512f+avx512vl+avx512dq+avx512bw+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
+    "x86_64+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
+    "x86_64+sse4.2",
+    "aarch64+neon",
+))]
+fn textbook_lanes(lights: &LightSet, lanes: &mut Lanes<BATCH>) {
+    textbook::shade_lanes(lights, lanes)
+}
+
+/// One point through the `N = 1` kernel of `model`.
+pub fn shade_one(model: LightingModel, m: &SurfaceMaterial, lights: &LightSet, p: &SurfacePoint) -> Components {
+    let mut lanes = Lanes::<1>::default();
+    lanes.push(m, p);
+    match model {
+        LightingModel::Textbook => textbook::shade_lanes(lights, &mut lanes),
+        LightingModel::ThreeJs => threejs::shade_lanes(lights, &mut lanes),
+    }
+    lanes.components(0, m.emissive)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shading::lights::{DirectionalLight, Falloff, HemisphereLight, PointLight, SpotLight};
+
+    /// A reproducible stream in [0, 1).
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f32 {
+            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (self.0 >> 40) as f32 / (1u64 << 24) as f32
+        }
+        fn vec(&mut self, lo: f32, hi: f32) -> Vec3 {
+            Vec3::new(self.next(), self.next(), self.next()) * (hi - lo) + Vec3::splat(lo)
+        }
+    }
+
+    /// Every kind of light and falloff the kernels specialise on.
+    fn lights(model: LightingModel) -> LightSet {
+        let falloffs = match model {
+            LightingModel::ThreeJs => [0.0, 1.0, 2.0, 1.7].map(|decay| Falloff::Physical { distance: 6.0, decay }),
+            LightingModel::Textbook => {
+                [[1.0, 0.2, 0.05], [1.0, 0.0, 0.0], [0.5, 0.1, 0.0], [1.0, 0.0, 0.3]].map(Falloff::Polynomial)
+            }
+        };
+        let mut set = LightSet {
+            ambient: Vec3::new(0.1, 0.2, 0.3),
+            hemispheres: vec![HemisphereLight {
+                sky: Vec3::new(0.3, 0.4, 0.5),
+                ground: Vec3::new(0.2, 0.1, 0.0),
+                direction: Vec3::Y,
+            }],
+            directionals: vec![DirectionalLight { color: Vec3::ONE, direction: Vec3::new(0.6, 0.0, 0.8) }],
+            ..Default::default()
+        };
+        for (i, falloff) in falloffs.into_iter().enumerate() {
+            let position = Vec3::new(i as f32 - 1.5, 2.0, 1.0);
+            set.points.push(PointLight { color: Vec3::new(0.9, 0.8, 0.7), position, falloff });
+            set.spots.push(SpotLight {
+                color: Vec3::new(0.5, 0.9, 0.4),
+                position,
+                direction: position.normalize(),
+                cone_cos: 0.8,
+                penumbra_cos: if i == 0 { 0.8 } else { 0.9 }, // a hard and a smooth edge
+                falloff,
+            });
+        }
+        set
+    }
+
+    #[test]
+    fn a_batch_gives_each_point_the_bits_of_the_one_point_kernel() {
+        let mut rng = Rng(11);
+        for model in [LightingModel::ThreeJs, LightingModel::Textbook] {
+            let set = lights(model);
+            for _ in 0..40 {
+                let mut lanes = Lanes::<BATCH>::default();
+                let mut inputs = Vec::new();
+                while !lanes.is_full() {
+                    let m = SurfaceMaterial {
+                        kind: if rng.next() < 0.7 { MaterialKind::Phong } else { MaterialKind::Lambert },
+                        color: rng.vec(0.0, 1.0),
+                        emissive: Vec3::ZERO,
+                        specular: rng.vec(0.0, 1.0),
+                        shininess: 1.0 + 100.0 * rng.next(),
+                        ka: rng.next(),
+                        kd: rng.next(),
+                        ks: rng.next(),
+                    };
+                    let position = rng.vec(-3.0, 3.0) - Vec3::Z * 4.0;
+                    let p = SurfacePoint {
+                        position,
+                        normal: rng.vec(-1.0, 1.0).normalize(),
+                        view: (-position).normalize(),
+                        base_color: rng.vec(0.0, 1.0),
+                    };
+                    lanes.push(&m, &p);
+                    inputs.push((m, p));
+                }
+                shade_lanes(model, &set, &mut lanes);
+                for (i, (m, p)) in inputs.iter().enumerate() {
+                    let one = shade_one(model, m, &set, p);
+                    let batch = lanes.components(i, m.emissive);
+                    for (a, b) in
+                        [(one.ambient, batch.ambient), (one.diffuse, batch.diffuse), (one.specular, batch.specular)]
+                    {
+                        assert_eq!(
+                            a.to_array().map(f32::to_bits),
+                            b.to_array().map(f32::to_bits),
+                            "{model:?} lane {i}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

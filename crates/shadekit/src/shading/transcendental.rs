@@ -1,0 +1,244 @@
+//! `pow` and `exp2` for the shading models, the same bits on every CPU and in every SIMD lane.
+//!
+//! libm's `powf`/`exp2f` pick an implementation at run time (glibc has FMA variants), and a
+//! vector lane cannot call them at all. These are written only with IEEE-754 operations that
+//! are exactly rounded everywhere — add, subtract, multiply, divide, comparisons, selects and
+//! bit moves, never a fused multiply-add (Rust does not contract `a * b + c`) — and without
+//! branches that depend on the value, so a loop over lanes vectorises and each lane gives the
+//! scalar function's result.
+//!
+//! Both evaluate in f64 and round once to f32: `pow(x, y) = 2^(y·log2 x)` with log2 from the
+//! `atanh` series on `s = (m − 1)/(m + 1)`, `m ∈ [√½, √2)`, and 2^t from `2^round(t)` times a
+//! Taylor polynomial of `e^(f·ln 2)`, `|f| ≤ ½`. The f64 result is within ~1e-13 (relative) of
+//! the exact value, so the f32 is the correctly rounded one except when the exact value lies
+//! within that distance of a rounding boundary — as for glibc's (not always correctly rounded)
+//! `powf`, whose results these match on all but a tiny fraction of inputs (see the tests).
+
+/// `1/k!` for k = 0..=13: the Taylor coefficients of `e^r` (|r| ≤ ln2/2 ≈ 0.347, so the
+/// omitted term r¹⁴/14! < 5e-18).
+const EXP_TAYLOR: [f64; 14] = [
+    1.0,
+    1.0,
+    1.0 / 2.0,
+    1.0 / 6.0,
+    1.0 / 24.0,
+    1.0 / 120.0,
+    1.0 / 720.0,
+    1.0 / 5040.0,
+    1.0 / 40320.0,
+    1.0 / 362880.0,
+    1.0 / 3628800.0,
+    1.0 / 39916800.0,
+    1.0 / 479001600.0,
+    1.0 / 6227020800.0,
+];
+
+/// `2/(2k + 1)` for k = 0..=8: `ln m = Σ 2·s^(2k+1)/(2k + 1)` (|s| ≤ 0.1716, so the omitted
+/// terms are < 4e-16 of the result).
+const LN_ATANH: [f64; 9] =
+    [2.0, 2.0 / 3.0, 2.0 / 5.0, 2.0 / 7.0, 2.0 / 9.0, 2.0 / 11.0, 2.0 / 13.0, 2.0 / 15.0, 2.0 / 17.0];
+
+const LOG2_E: f64 = std::f64::consts::LOG2_E;
+const LN_2: f64 = std::f64::consts::LN_2;
+/// Bit pattern of √½ in f64: the lower end of the mantissa range.
+const SQRT_HALF_BITS: u64 = 0x3FE6_A09E_667F_3BCD;
+/// 1.5·2⁵²: adding it rounds an f64 below 2⁵¹ in magnitude to an integer, kept in the low bits.
+const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+/// The bits of [`ROUND_MAGIC`]: `from_bits(ROUND_MAGIC_BITS + k) − ROUND_MAGIC = k` for small integers k.
+const ROUND_MAGIC_BITS: u64 = 0x4338_0000_0000_0000;
+
+#[inline(always)]
+fn select(c: bool, a: f64, b: f64) -> f64 {
+    if c {
+        a
+    } else {
+        b
+    }
+}
+
+/// `log2 x` for finite `x > 0` (other values give garbage that the callers mask).
+#[inline(always)]
+fn log2_positive(x: f64) -> f64 {
+    let bits = x.to_bits();
+    // x = 2^e · m with m ∈ [√½, √2). The bits of a positive f64 grow with its value and
+    // scaling by 2^e adds e to the exponent field, so `bits − bits(√½)` lies in
+    // [e·2⁵², (e + 1)·2⁵²): e is its top bits (offset by 2048 so the shift is logical).
+    let shifted = bits.wrapping_sub(SQRT_HALF_BITS).wrapping_add(2048 << 52);
+    let e = (shifted >> 52).wrapping_sub(2048);
+    // m = x / 2^e, by subtracting e from the exponent field.
+    let m = f64::from_bits(bits.wrapping_sub(e << 52));
+    // e (a small signed integer in two's complement) as f64, without an int → float conversion.
+    let ef = f64::from_bits(ROUND_MAGIC_BITS.wrapping_add(e)) - ROUND_MAGIC;
+    let s = (m - 1.0) / (m + 1.0);
+    let s2 = s * s;
+    let mut poly = LN_ATANH[8];
+    for &c in LN_ATANH[..8].iter().rev() {
+        poly = poly * s2 + c;
+    }
+    ef + s * poly * LOG2_E
+}
+
+/// `2^t` in f64 for `t ∈ [−1022, 1023]` (the callers clamp first).
+#[inline(always)]
+fn exp2_in_range(t: f64) -> f64 {
+    let rounded = t + ROUND_MAGIC;
+    let n = rounded - ROUND_MAGIC; // round(t), ties to even
+    let f = t - n; // exact, |f| ≤ ½
+    let r = f * LN_2;
+    let mut poly = EXP_TAYLOR[13];
+    for &c in EXP_TAYLOR[..13].iter().rev() {
+        poly = poly * r + c;
+    }
+    // 2^n from its exponent field: the low bits of `rounded` hold n (two's complement).
+    let scale = f64::from_bits(rounded.to_bits().wrapping_add(1023) << 52);
+    poly * scale
+}
+
+/// `2^t`, rounded to f32; +∞ above the f32 range, 0 below it, NaN for NaN.
+#[inline(always)]
+pub fn exp2(t: f32) -> f32 {
+    let t64 = t as f64;
+    // Outside ±160 the f32 result is 0 or ∞ anyway; NaN falls through both compares.
+    let clamped = select(t64 < -160.0, -160.0, select(t64 > 160.0, 160.0, t64));
+    let r = exp2_in_range(clamped) as f32;
+    if t.is_nan() {
+        f32::NAN
+    } else {
+        r
+    }
+}
+
+/// `x^y` for `x ≥ 0` (what the shading models raise: clamped cosines and distances), with
+/// C's special values there: `x^0 = 1` (also for NaN x), `1^y = 1`, `0^y` = 0 / ∞ for y > 0 /
+/// y < 0, `∞^y` = ∞ / 0, NaN for NaN; negative x gives NaN.
+#[inline(always)]
+pub fn pow(x: f32, y: f32) -> f32 {
+    let (x64, y64) = (x as f64, y as f64);
+    let finite_positive = x > 0.0 && x < f32::INFINITY;
+    // Any finite positive stand-in keeps the arithmetic tame in masked-out lanes.
+    let l = log2_positive(select(finite_positive, x64, 1.0));
+    let t = y64 * l;
+    let clamped = select(t < -160.0, -160.0, select(t > 160.0, 160.0, t));
+    let r = exp2_in_range(clamped) as f32;
+    let r = if finite_positive { r } else { f32::NAN };
+    // Special values, as selects so the lanes stay branch-free.
+    let zero_or_inf = |grows: bool| if grows { f32::INFINITY } else { 0.0 };
+    let r = if x == 0.0 { zero_or_inf(y < 0.0) } else { r };
+    let r = if x == f32::INFINITY { zero_or_inf(y > 0.0) } else { r };
+    let r = if y.is_nan() { f32::NAN } else { r };
+    if y == 0.0 || x == 1.0 {
+        1.0
+    } else {
+        r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A reproducible stream of f32 values in [lo, hi).
+    fn samples(n: usize, lo: f32, hi: f32, seed: u64) -> impl Iterator<Item = f32> {
+        let mut s = seed;
+        (0..n).map(move |_| {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let u = (s >> 40) as f32 / (1u64 << 24) as f32;
+            lo + (hi - lo) * u
+        })
+    }
+
+    /// Distance in f32 units in the last place between two finite non-negative values.
+    fn ulps(a: f32, b: f32) -> u32 {
+        a.to_bits().abs_diff(b.to_bits())
+    }
+
+    #[test]
+    fn pow_is_correctly_rounded_against_an_f64_reference() {
+        // f64 powf is accurate to ~1 f64 ulp: rounding it to f32 is the correctly rounded
+        // result except in the rarest hard cases, so any difference must be ≤ 1 ulp and rare.
+        let mut off = 0;
+        let mut n = 0;
+        for (x, y) in samples(200_000, 0.0, 1.0, 1).zip(samples(200_000, 0.5, 200.0, 2)) {
+            let reference = (x as f64).powf(y as f64) as f32;
+            let got = pow(x, y);
+            assert!(ulps(got, reference) <= 1, "pow({x}, {y}) = {got}, reference {reference}");
+            off += (got != reference) as u32;
+            n += 1;
+        }
+        assert!(off * 10_000 < n, "{off} of {n} not correctly rounded");
+    }
+
+    #[test]
+    fn pow_differs_from_libm_powf_only_where_libm_is_not_correctly_rounded() {
+        // glibc's powf is off by one ulp on ~0.1 % of these inputs; ours is not.
+        for (x, y) in samples(100_000, 0.0, 1.0, 3).zip(samples(100_000, 1.0, 100.0, 4)) {
+            let (ours, libm) = (pow(x, y), x.powf(y));
+            if ours != libm {
+                assert!(ulps(ours, libm) <= 1, "pow({x}, {y}): {ours} vs libm {libm}");
+                assert_eq!(ours, (x as f64).powf(y as f64) as f32, "pow({x}, {y})");
+            }
+        }
+    }
+
+    #[test]
+    fn pow_of_distances_and_large_values() {
+        for (x, y) in samples(50_000, 0.0, 1000.0, 5).zip(samples(50_000, -4.0, 4.0, 6)) {
+            let reference = (x as f64).powf(y as f64) as f32;
+            assert!(ulps(pow(x, y), reference) <= 1, "pow({x}, {y})");
+        }
+    }
+
+    #[test]
+    fn pow_is_exact_where_the_result_is_representable() {
+        assert_eq!(pow(0.5, 2.0), 0.25);
+        assert_eq!(pow(2.0, 10.0), 1024.0);
+        assert_eq!(pow(0.8, 1.0), 0.8);
+        assert_eq!(pow(9.0, 0.5), 3.0);
+        assert_eq!(pow(0.25, 0.5), 0.5);
+    }
+
+    #[test]
+    fn pow_special_values() {
+        assert_eq!(pow(0.0, 30.0), 0.0);
+        assert_eq!(pow(0.0, 0.0), 1.0);
+        assert_eq!(pow(0.0, -1.0), f32::INFINITY);
+        assert_eq!(pow(f32::NAN, 0.0), 1.0);
+        assert_eq!(pow(1.0, f32::NAN), 1.0);
+        assert!(pow(f32::NAN, 2.0).is_nan());
+        assert!(pow(0.5, f32::NAN).is_nan());
+        assert!(pow(-0.5, 2.0).is_nan());
+        assert_eq!(pow(f32::INFINITY, 2.0), f32::INFINITY);
+        assert_eq!(pow(f32::INFINITY, -2.0), 0.0);
+        assert_eq!(pow(1e-30, 10.0), 0.0); // underflow
+        assert_eq!(pow(1e30, 10.0), f32::INFINITY); // overflow
+                                                    // Subnormal inputs and results.
+        let tiny = f32::from_bits(1);
+        assert_eq!(pow(tiny, 1.0), tiny);
+        assert_eq!(pow(2f32.powi(-70), 2.0), f32::from_bits(1 << 9)); // 2^-140
+    }
+
+    #[test]
+    fn exp2_is_correctly_rounded_against_an_f64_reference() {
+        let mut off = 0;
+        for t in samples(200_000, -15.0, 0.0, 7).chain(samples(50_000, -150.0, 128.0, 8)) {
+            let reference = (t as f64).exp2() as f32;
+            let got = exp2(t);
+            assert!(ulps(got, reference) <= 1, "exp2({t}) = {got}, reference {reference}");
+            off += (got != reference) as u32;
+        }
+        assert!(off < 25, "{off} of 250000 not correctly rounded");
+    }
+
+    #[test]
+    fn exp2_special_values() {
+        assert_eq!(exp2(0.0), 1.0);
+        assert_eq!(exp2(-1.0), 0.5);
+        assert_eq!(exp2(10.0), 1024.0);
+        assert_eq!(exp2(-200.0), 0.0);
+        assert_eq!(exp2(200.0), f32::INFINITY);
+        assert_eq!(exp2(f32::NEG_INFINITY), 0.0);
+        assert_eq!(exp2(f32::INFINITY), f32::INFINITY);
+        assert!(exp2(f32::NAN).is_nan());
+        assert_eq!(exp2(-149.0), f32::from_bits(1));
+    }
+}
