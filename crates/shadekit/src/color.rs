@@ -48,9 +48,11 @@ pub fn quantize_u8(c: f32) -> u8 {
 /// monotonic; the tests check this exhaustively around every threshold, where a last-bit
 /// wiggle of `powf` could otherwise matter.
 pub struct SrgbBytes {
-    thresholds: [f32; 255],
-    /// The byte at the start of each bucket of 2¹⁶ f32 bit patterns below 1.0, so a lookup
-    /// scans at most a few thresholds.
+    /// `thresholds[b]`: the smallest value of byte b + 1; `thresholds[255] = ∞`.
+    thresholds: [f32; 256],
+    /// The byte at the start of each bucket of 2¹⁶ f32 bit patterns below 1.0. A bucket spans
+    /// 1/128 of an octave, where the encoded value moves by less than one byte (at most 0.88
+    /// of one, just below 1.0), so it holds at most one threshold and a lookup is one compare.
     bucket_start: Vec<u8>,
 }
 
@@ -66,8 +68,8 @@ impl SrgbBytes {
 
     fn build() -> SrgbBytes {
         let direct = |bits: u32| quantize_u8(linear_to_srgb(f32::from_bits(bits)));
-        let mut thresholds = [0f32; 255];
-        for (i, t) in thresholds.iter_mut().enumerate() {
+        let mut thresholds = [f32::INFINITY; 256];
+        for (i, t) in thresholds[..255].iter_mut().enumerate() {
             let b = i as u8 + 1;
             // Smallest non-negative f32 (ordered by bit pattern) with direct(bits) ≥ b.
             let (mut lo, mut hi) = (0u32, 1f32.to_bits());
@@ -88,21 +90,23 @@ impl SrgbBytes {
         SrgbBytes { thresholds, bucket_start }
     }
 
-    /// `quantize_u8(linear_to_srgb(c))` for a finite `c`.
-    #[inline]
+    /// `quantize_u8(linear_to_srgb(c))` for a finite `c`. Branch-free, so a loop over
+    /// channels vectorises.
+    #[inline(always)]
     pub fn byte(&self, c: f32) -> u8 {
+        let last = self.bucket_start.len() - 1;
+        // Negative values, NaN and values ≥ 1 land past the last bucket; the selects below
+        // give them their bytes.
+        let bucket = ((c.to_bits() >> BUCKET_SHIFT) as usize).min(last);
+        let start = self.bucket_start[bucket];
+        let b = start + (self.thresholds[start as usize] <= c) as u8;
         // Zero, negative values and NaN encode to ≤ 0 (or are written black by the caller).
-        if c.is_nan() || c <= 0.0 {
-            return 0;
+        let b = if c >= 1.0 { 255 } else { b };
+        if c > 0.0 {
+            b
+        } else {
+            0
         }
-        if c >= 1.0 {
-            return 255;
-        }
-        let mut b = self.bucket_start[(c.to_bits() >> BUCKET_SHIFT) as usize];
-        while b < 255 && self.thresholds[b as usize] <= c {
-            b += 1;
-        }
-        b
     }
 }
 
@@ -145,7 +149,7 @@ mod tests {
     fn the_srgb_byte_table_equals_the_direct_encode_around_every_threshold() {
         let table = SrgbBytes::get();
         let direct = |c: f32| quantize_u8(linear_to_srgb(c));
-        for t in table.thresholds {
+        for &t in &table.thresholds[..255] {
             let bits = t.to_bits();
             for b in bits.saturating_sub(4096)..=bits + 4096 {
                 let c = f32::from_bits(b);
@@ -163,6 +167,17 @@ mod tests {
         }
         assert_eq!(table.byte(-0.0), 0);
         assert_eq!(table.byte(7.0), 255);
+    }
+
+    #[test]
+    fn each_bucket_of_the_byte_table_holds_at_most_one_threshold() {
+        // What makes the one-compare lookup exact.
+        let table = SrgbBytes::get();
+        for (k, &start) in table.bucket_start.iter().enumerate() {
+            let end = f32::from_bits(((k as u32 + 1) << BUCKET_SHIFT) - 1);
+            let second = table.thresholds.get(start as usize + 1).copied().unwrap_or(f32::INFINITY);
+            assert!(second > end, "bucket {k}");
+        }
     }
 
     #[test]

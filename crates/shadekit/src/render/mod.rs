@@ -186,7 +186,7 @@ impl<'s> Renderer<'s> {
             .enumerate()
             .map(|(ty, mut band)| {
                 let mut non_finite = Vec::new();
-                let mut batch = Box::<pixel::PixelBatch>::default();
+                let mut batch = Box::<pixel::LitBatch>::default();
                 for tx in 0..tiles_x {
                     let i = ty * tiles_x + tx;
                     self.render_tile(
@@ -217,7 +217,7 @@ impl<'s> Renderer<'s> {
         list: &[u32],
         rect: [u32; 4],
         band: &mut Band,
-        batch: &mut pixel::PixelBatch,
+        batch: &mut pixel::LitBatch,
         non_finite: &mut Vec<(u32, u32)>,
     ) {
         let p = &self.prepared;
@@ -229,69 +229,123 @@ impl<'s> Renderer<'s> {
         // interleaved at edges.
         let mut shaders: Vec<pixel::TriangleShader> = Vec::with_capacity(SHADER_CACHE);
         let mut next_slot = 0;
-        let pixels = (rect[1]..=rect[3]).flat_map(|py| (rect[0]..=rect[2]).map(move |px| (px, py)));
-        batch.clear();
-        for ((px, py), &id) in pixels.zip(&vis.triangle) {
-            if id == NO_TRIANGLE {
-                let at = (py - band.y0) as usize * stride + px as usize;
-                band.color[at * 3..at * 3 + 3].copy_from_slice(&background);
-                if let Some(rgb) = band.floats.first_mut() {
-                    rgb[at * 3..at * 3 + 3].copy_from_slice(&background_linear.to_array());
+        let width = (rect[2] - rect[0] + 1) as usize;
+        for (py, row) in (rect[1]..).zip(vis.triangle.chunks_exact(width)) {
+            // Runs of pixels of one triangle (or of none) along the row.
+            let mut x = 0;
+            while x < width {
+                let id = row[x];
+                let run = row[x..].iter().take_while(|&&t| t == id).count();
+                let x0 = rect[0] + x as u32;
+                x += run;
+                if id == NO_TRIANGLE {
+                    let at = (py - band.y0) as usize * stride + x0 as usize;
+                    for c in band.color[at * 3..(at + run) * 3].chunks_exact_mut(3) {
+                        c.copy_from_slice(&background);
+                    }
+                    if let Some(rgb) = band.floats.first_mut() {
+                        for c in rgb[at * 3..(at + run) * 3].chunks_exact_mut(3) {
+                            c.copy_from_slice(&background_linear.to_array());
+                        }
+                    }
+                    continue;
                 }
-                continue;
-            }
-            let slot = match shaders.iter().position(|s| s.id() == id) {
-                Some(slot) => slot,
-                None if shaders.len() < SHADER_CACHE => {
-                    shaders.push(p.triangle_shader(pass, id));
-                    shaders.len() - 1
+                let slot = match shaders.iter().position(|s| s.id() == id) {
+                    Some(slot) => slot,
+                    None if shaders.len() < SHADER_CACHE => {
+                        shaders.push(p.triangle_shader(pass, id));
+                        shaders.len() - 1
+                    }
+                    None => {
+                        let slot = next_slot;
+                        next_slot = (next_slot + 1) % SHADER_CACHE;
+                        shaders[slot] = p.triangle_shader(pass, id);
+                        slot
+                    }
+                };
+                let shader = &shaders[slot];
+                if p.lit_per_pixel(shader) {
+                    let mut done = 0;
+                    while done < run {
+                        let take = (run - done).min(batch.room());
+                        p.gather_lit_run(shader, py, x0 + done as u32, take, batch);
+                        done += take;
+                        if batch.room() == 0 {
+                            self.write_lit_batch(batch, band, non_finite);
+                        }
+                    }
+                } else {
+                    for px in x0..x0 + run as u32 {
+                        let sample = p.unlit_sample(shader, px, py);
+                        self.write_sample(px, py, &sample, band, non_finite);
+                    }
                 }
-                None => {
-                    let slot = next_slot;
-                    next_slot = (next_slot + 1) % SHADER_CACHE;
-                    shaders[slot] = p.triangle_shader(pass, id);
-                    slot
-                }
-            };
-            p.gather_pixel(&shaders[slot], px, py, batch);
-            if batch.is_full() {
-                self.write_batch(batch, band, non_finite);
             }
         }
-        self.write_batch(batch, band, non_finite);
+        self.write_lit_batch(batch, band, non_finite);
     }
 
-    /// Finishes the shading of a batch of pixels, resolves them into the band and empties it.
-    fn write_batch(&self, batch: &mut pixel::PixelBatch, band: &mut Band, non_finite: &mut Vec<(u32, u32)>) {
+    /// Lights the batch's pixels, resolves them into the band and empties the batch.
+    fn write_lit_batch(&self, batch: &mut pixel::LitBatch, band: &mut Band, non_finite: &mut Vec<(u32, u32)>) {
+        if batch.len() == 0 {
+            return;
+        }
         let p = &self.prepared;
-        p.finish_batch(batch);
-        let stride = p.width as usize;
-        let aovs = &self.options.aovs;
-        for (&(px, py), sample) in batch.pixels.iter().zip(&batch.samples).take(batch.len) {
-            // Index of the pixel in the band's buffers.
-            let at = (py - band.y0) as usize * stride + px as usize;
-            let r = p.resolve(sample);
-            band.color[at * 3..at * 3 + 3].copy_from_slice(&r.color);
-            if !r.finite {
-                non_finite.push((px, py));
-                continue;
-            }
-            for (aov, pixels) in aovs.iter().zip(band.aovs.iter_mut()) {
-                match (p.resolve_aov(*aov, sample), pixels) {
-                    (AovValue::Rgb(rgb), BandPixels::Rgb8(d)) => d[at * 3..at * 3 + 3].copy_from_slice(&rgb),
-                    (AovValue::Gray16(v), BandPixels::Gray16(d)) => d[at] = v,
-                    _ => unreachable!("AOV buffers are allocated by kind"),
+        p.light_batch(batch);
+        if self.options.aovs.is_empty() && band.floats.is_empty() {
+            // Only the colour: no sample to build.
+            for i in 0..batch.len() {
+                let (px, py) = batch.pixels[i];
+                let at = ((py - band.y0) as usize * p.width as usize + px as usize) * 3;
+                let sum = batch.lanes.components(i, batch.emissive.get(i)).sum();
+                let finite = sum.is_finite();
+                band.color[at..at + 3].copy_from_slice(&if finite { p.output_bytes(sum) } else { [0; 3] });
+                if !finite {
+                    non_finite.push((px, py));
                 }
             }
-            if !band.floats.is_empty() {
-                let c = &sample.components;
-                let values = [r.linear, c.ambient, c.diffuse, c.specular, c.emissive, sample.normal];
-                for (layer, v) in band.floats.iter_mut().zip(values) {
-                    layer[at * 3..at * 3 + 3].copy_from_slice(&v.to_array());
-                }
-                band.floats[FLOAT_LAYERS.len()][at] = sample.view_depth;
+        } else {
+            for i in 0..batch.len() {
+                let (px, py) = batch.pixels[i];
+                self.write_sample(px, py, &batch.sample(i), band, non_finite);
             }
         }
         batch.clear();
+    }
+
+    /// Resolves one shaded pixel into the band: the colour, the AOVs, the float layers.
+    #[inline]
+    fn write_sample(
+        &self,
+        px: u32,
+        py: u32,
+        sample: &pixel::Sample,
+        band: &mut Band,
+        non_finite: &mut Vec<(u32, u32)>,
+    ) {
+        let p = &self.prepared;
+        // Index of the pixel in the band's buffers.
+        let at = (py - band.y0) as usize * p.width as usize + px as usize;
+        let r = p.resolve(sample);
+        band.color[at * 3..at * 3 + 3].copy_from_slice(&r.color);
+        if !r.finite {
+            non_finite.push((px, py));
+            return;
+        }
+        for (aov, pixels) in self.options.aovs.iter().zip(band.aovs.iter_mut()) {
+            match (p.resolve_aov(*aov, sample), pixels) {
+                (AovValue::Rgb(rgb), BandPixels::Rgb8(d)) => d[at * 3..at * 3 + 3].copy_from_slice(&rgb),
+                (AovValue::Gray16(v), BandPixels::Gray16(d)) => d[at] = v,
+                _ => unreachable!("AOV buffers are allocated by kind"),
+            }
+        }
+        if !band.floats.is_empty() {
+            let c = &sample.components;
+            let values = [r.linear, c.ambient, c.diffuse, c.specular, c.emissive, sample.normal];
+            for (layer, v) in band.floats.iter_mut().zip(values) {
+                layer[at * 3..at * 3 + 3].copy_from_slice(&v.to_array());
+            }
+            band.floats[FLOAT_LAYERS.len()][at] = sample.view_depth;
+        }
     }
 }

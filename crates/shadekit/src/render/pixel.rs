@@ -10,13 +10,13 @@
 //! per triangle (relative to the triangle's first pixel, to keep f32 precision); each pixel
 //! then costs a few multiply-adds and one division.
 
-use super::geometry_pass::{view_vector, FaceData, GeometryPass};
+use super::geometry_pass::{FaceData, GeometryPass};
 use super::prepare::{Draw, Mode, Prepared};
 use crate::raster::setup::RasterTriangle;
 use crate::raster::SUBPIXEL_ONE;
-use crate::scene::LightingModel;
-use crate::shading::lanes::{shade_lanes, Lanes, BATCH};
-use crate::shading::{Components, SurfaceMaterial, SurfacePoint};
+use crate::scene::{LightingModel, MaterialKind};
+use crate::shading::lanes::{shade_lanes, Lanes, Soa3, BATCH};
+use crate::shading::{Components, SurfaceMaterial};
 use glam::Vec3;
 
 /// What shading a pixel produced, before resolve.
@@ -138,37 +138,81 @@ impl Prepared<'_> {
         }
     }
 
-    /// Starts shading pixel (px, py) of the triangle `s` was set up for: interpolates its
-    /// inputs and either finishes the sample (unlit, Gouraud, textbook flat) or queues the
-    /// lighting in `batch`'s lanes, done for the whole batch by [`Prepared::finish_batch`].
-    pub fn gather_pixel(&self, s: &TriangleShader, px: u32, py: u32, batch: &mut PixelBatch) {
-        let x = px as f32 - s.origin.0 as f32;
-        let y = py as f32 - s.origin.1 as f32;
+    /// Whether the pixels of `s` need lighting per pixel (queued in a [`LitBatch`]) rather
+    /// than being finished where they are interpolated.
+    pub fn lit_per_pixel(&self, s: &TriangleShader) -> bool {
+        match s.draw.mode {
+            Mode::Phong => true,
+            Mode::Flat => self.model == LightingModel::ThreeJs,
+            Mode::Unlit | Mode::Gouraud => false,
+        }
+    }
+
+    /// Interpolates the pixels `x0 .. x0 + count` of row `py` (all covered by the triangle `s`
+    /// was set up for, which [`Self::lit_per_pixel`]) into the lanes of `batch`, which must
+    /// have room for them. Branch-free per pixel, so the loop runs in SIMD lanes; each pixel
+    /// gets exactly the operations a one-pixel loop would give it.
+    pub fn gather_lit_run(&self, s: &TriangleShader, py: u32, x0: u32, count: usize, batch: &mut LitBatch) {
+        let start = batch.lanes.len;
+        assert!(start + count <= BATCH, "the caller splits runs to fit the batch");
+        let m = s.material;
+        let y = (py - s.origin.1) as f32;
+        let dx0 = (x0 - s.origin.0) as i32;
+        let sign = if s.back_facing { -1.0 } else { 1.0 };
+        let zero = Plane { c: Vec3::ZERO, dx: Vec3::ZERO, dy: Vec3::ZERO };
+        let face_normal = s.draw.mode == Mode::Flat || s.normal.is_none();
+        let normal_plane = s.normal.unwrap_or(zero);
+        let color_plane = s.color.unwrap_or(zero);
+        let has_color = s.color.is_some();
+        let (ortho, face) = (self.orthographic, s.face.normal);
+        let lanes = &mut batch.lanes;
+        for i in 0..count {
+            let x = (dx0 + i as i32) as f32;
+            let inv = 1.0 / s.divisor.at(x, y);
+            let position = s.position.at(x, y) * inv;
+            // The divisor is positive, so the normal's direction needs no division.
+            let smooth = normal_plane.at(x, y).normalize_or_zero() * sign;
+            let color = color_plane.at(x, y) * inv;
+            let view = (-position).normalize_or_zero();
+            let k = start + i;
+            lanes.position.set(k, position);
+            lanes.normal.set(k, if face_normal { face } else { smooth });
+            lanes.view.set(k, if ortho { Vec3::Z } else { view });
+            lanes.base_color.set(k, if has_color { color } else { m.color });
+            lanes.specular_color.set(k, m.specular);
+            lanes.shininess[k] = m.shininess;
+            lanes.has_specular[k] = m.kind == MaterialKind::Phong;
+            lanes.ka[k] = m.ka;
+            lanes.kd[k] = m.kd;
+            lanes.ks[k] = m.ks;
+            batch.emissive.set(k, m.emissive);
+            batch.pixels[k] = (x0 + i as u32, py);
+        }
+        lanes.len += count;
+    }
+
+    /// Lights a full or final [`LitBatch`]; lane `i`'s sample is then [`LitBatch::sample`].
+    pub fn light_batch(&self, batch: &mut LitBatch) {
+        shade_lanes(self.model, &self.lights, &mut batch.lanes);
+    }
+
+    /// Interpolates pixel (px, py) of the triangle `s` was set up for, when it needs no
+    /// lighting per pixel (unlit, Gouraud, textbook flat): the finished sample.
+    pub fn unlit_sample(&self, s: &TriangleShader, px: u32, py: u32) -> Sample {
+        let x = (px - s.origin.0) as f32;
+        let y = (py - s.origin.1) as f32;
         let inv = 1.0 / s.divisor.at(x, y);
         let position = s.position.at(x, y) * inv;
         let sign = if s.back_facing { -1.0 } else { 1.0 };
-        // The divisor is positive, so the normal's direction needs no division.
         let smooth_normal = || s.normal.map(|n| n.at(x, y).normalize_or_zero() * sign).unwrap_or(s.face.normal);
-        let base_color = || match &s.color {
-            Some(c) => c.at(x, y) * inv,
-            None => s.material.color,
-        };
-        let k = batch.len;
-        let mut lit = |normal: Vec3| {
-            let point = SurfacePoint {
-                position,
-                normal,
-                view: view_vector(self.orthographic, position),
-                base_color: base_color(),
-            };
-            let lane = batch.lit.push(s.material, &point);
-            batch.lit_sample[lane] = k as u8;
-            (Components { emissive: s.material.emissive, ..Components::ZERO }, normal)
-        };
         let (components, normal) = match s.draw.mode {
-            Mode::Unlit => (Components { emissive: base_color(), ..Components::ZERO }, smooth_normal()),
-            Mode::Flat if self.model == LightingModel::Textbook => (s.face.components, s.face.normal),
-            Mode::Flat => lit(s.face.normal),
+            Mode::Unlit => {
+                let base_color = match &s.color {
+                    Some(c) => c.at(x, y) * inv,
+                    None => s.material.color,
+                };
+                (Components { emissive: base_color, ..Components::ZERO }, smooth_normal())
+            }
             Mode::Gouraud => {
                 let g = s.gouraud.as_ref().expect("gouraud planes for a gouraud draw");
                 let c = Components {
@@ -179,56 +223,45 @@ impl Prepared<'_> {
                 };
                 (c, smooth_normal())
             }
-            Mode::Phong => lit(smooth_normal()),
+            Mode::Flat | Mode::Phong => (s.face.components, s.face.normal),
         };
-        batch.samples[k] = Sample { components, normal, view_depth: -position.z };
-        batch.pixels[k] = (px, py);
-        batch.len += 1;
-    }
-
-    /// Lights the batch's queued lanes and puts their terms into their samples.
-    pub fn finish_batch(&self, batch: &mut PixelBatch) {
-        let lit = &mut batch.lit;
-        if lit.len > 0 {
-            shade_lanes(self.model, &self.lights, lit);
-        }
-        for lane in 0..lit.len {
-            let sample = &mut batch.samples[batch.lit_sample[lane] as usize];
-            sample.components = lit.components(lane, sample.components.emissive);
-        }
+        Sample { components, normal, view_depth: -position.z }
     }
 }
 
-/// Up to [`BATCH`] pixels on their way through shading: their samples, and the lanes of
-/// those that still need lighting.
-pub struct PixelBatch {
-    pub len: usize,
+/// Up to [`BATCH`] pixels waiting for their lighting, as lanes.
+pub struct LitBatch {
+    pub lanes: Lanes<BATCH>,
+    pub emissive: Soa3<BATCH>,
     pub pixels: [(u32, u32); BATCH],
-    pub samples: [Sample; BATCH],
-    lit: Lanes<BATCH>,
-    /// Which sample each lit lane belongs to.
-    lit_sample: [u8; BATCH],
 }
 
-impl Default for PixelBatch {
+impl Default for LitBatch {
     fn default() -> Self {
-        PixelBatch {
-            len: 0,
-            pixels: [(0, 0); BATCH],
-            samples: [Sample { components: Components::ZERO, normal: Vec3::ZERO, view_depth: 0.0 }; BATCH],
-            lit: Lanes::default(),
-            lit_sample: [0; BATCH],
-        }
+        LitBatch { lanes: Lanes::default(), emissive: Soa3::ZERO, pixels: [(0, 0); BATCH] }
     }
 }
 
-impl PixelBatch {
-    pub fn is_full(&self) -> bool {
-        self.len == BATCH
+impl LitBatch {
+    pub fn len(&self) -> usize {
+        self.lanes.len
+    }
+
+    pub fn room(&self) -> usize {
+        BATCH - self.lanes.len
     }
 
     pub fn clear(&mut self) {
-        self.len = 0;
-        self.lit.len = 0;
+        self.lanes.len = 0;
+    }
+
+    /// Lane `i`'s sample, once lit.
+    #[inline]
+    pub fn sample(&self, i: usize) -> Sample {
+        Sample {
+            components: self.lanes.components(i, self.emissive.get(i)),
+            normal: self.lanes.normal.get(i),
+            view_depth: -self.lanes.position.z[i],
+        }
     }
 }

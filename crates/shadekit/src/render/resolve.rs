@@ -42,7 +42,8 @@ impl Prepared<'_> {
 
     /// The 8-bit output of a linear value: textbook clips the value as it is; threejs
     /// sRGB-encodes the tone-mapped value (through the exact byte table) and clips.
-    fn output_bytes(&self, linear: Vec3) -> [u8; 3] {
+    #[inline]
+    pub fn output_bytes(&self, linear: Vec3) -> [u8; 3] {
         let m = self.mapped(linear);
         match self.model {
             LightingModel::Textbook => bytes(m),
