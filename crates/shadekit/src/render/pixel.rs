@@ -154,41 +154,41 @@ impl Prepared<'_> {
     /// gets exactly the operations a one-pixel loop would give it.
     pub fn gather_lit_run(&self, s: &TriangleShader, py: u32, x0: u32, count: usize, batch: &mut LitBatch) {
         let start = batch.lanes.len;
-        assert!(start + count <= BATCH, "the caller splits runs to fit the batch");
+        let lanes = start..start + count;
+        assert!(lanes.end <= BATCH, "the caller splits runs to fit the batch");
         let m = s.material;
-        let y = (py - s.origin.1) as f32;
-        let dx0 = (x0 - s.origin.0) as i32;
-        let sign = if s.back_facing { -1.0 } else { 1.0 };
         let zero = Plane { c: Vec3::ZERO, dx: Vec3::ZERO, dy: Vec3::ZERO };
-        let face_normal = s.draw.mode == Mode::Flat || s.normal.is_none();
-        let normal_plane = s.normal.unwrap_or(zero);
-        let color_plane = s.color.unwrap_or(zero);
-        let has_color = s.color.is_some();
-        let (ortho, face) = (self.orthographic, s.face.normal);
-        let lanes = &mut batch.lanes;
-        for i in 0..count {
-            let x = (dx0 + i as i32) as f32;
-            let inv = 1.0 / s.divisor.at(x, y);
-            let position = s.position.at(x, y) * inv;
-            // The divisor is positive, so the normal's direction needs no division.
-            let smooth = normal_plane.at(x, y).normalize_or_zero() * sign;
-            let color = color_plane.at(x, y) * inv;
-            let view = (-position).normalize_or_zero();
-            let k = start + i;
-            lanes.position.set(k, position);
-            lanes.normal.set(k, if face_normal { face } else { smooth });
-            lanes.view.set(k, if ortho { Vec3::Z } else { view });
-            lanes.base_color.set(k, if has_color { color } else { m.color });
-            lanes.specular_color.set(k, m.specular);
-            lanes.shininess[k] = m.shininess;
-            lanes.has_specular[k] = m.kind == MaterialKind::Phong;
-            lanes.ka[k] = m.ka;
-            lanes.kd[k] = m.kd;
-            lanes.ks[k] = m.ks;
-            batch.emissive.set(k, m.emissive);
-            batch.pixels[k] = (x0 + i as u32, py);
+        let run = LitRun {
+            divisor: s.divisor,
+            position: s.position,
+            normal: s.normal.unwrap_or(zero),
+            color: s.color.unwrap_or(zero),
+            x0: (x0 - s.origin.0) as i32,
+            y: (py - s.origin.1) as f32,
+            sign: if s.back_facing { -1.0 } else { 1.0 },
+            face_normal: (s.draw.mode == Mode::Flat || s.normal.is_none()).then_some(s.face.normal),
+            material_color: s.color.is_none().then_some(m.color),
+            orthographic: self.orthographic,
+        };
+        let b = &mut batch.lanes;
+        interpolate_run(
+            &run,
+            b.position.columns_mut(lanes.clone()),
+            b.normal.columns_mut(lanes.clone()),
+            b.view.columns_mut(lanes.clone()),
+            b.base_color.columns_mut(lanes.clone()),
+        );
+        b.specular_color.fill(lanes.clone(), m.specular);
+        b.shininess[lanes.clone()].fill(m.shininess);
+        b.has_specular[lanes.clone()].fill(m.kind == MaterialKind::Phong);
+        b.ka[lanes.clone()].fill(m.ka);
+        b.kd[lanes.clone()].fill(m.kd);
+        b.ks[lanes.clone()].fill(m.ks);
+        b.len += count;
+        batch.emissive.fill(lanes.clone(), m.emissive);
+        for (i, p) in batch.pixels[lanes].iter_mut().enumerate() {
+            *p = (x0 + i as u32, py);
         }
-        lanes.len += count;
     }
 
     /// Lights a full or final [`LitBatch`]; lane `i`'s sample is then [`LitBatch::sample`].
@@ -226,6 +226,68 @@ impl Prepared<'_> {
             Mode::Flat | Mode::Phong => (s.face.components, s.face.normal),
         };
         Sample { components, normal, view_depth: -position.z }
+    }
+}
+
+/// What the pixels of one row run of a triangle interpolate (uniform over the run).
+struct LitRun {
+    divisor: Plane<f32>,
+    position: Plane<Vec3>,
+    normal: Plane<Vec3>,
+    color: Plane<Vec3>,
+    /// The run's first pixel and row, relative to the planes' origin.
+    x0: i32,
+    y: f32,
+    /// −1 on back faces: the normal is flipped.
+    sign: f32,
+    /// Flat: the face normal instead of the normal plane.
+    face_normal: Option<Vec3>,
+    /// No vertex colours: the material colour instead of the colour plane.
+    material_color: Option<Vec3>,
+    orthographic: bool,
+}
+
+/// The position, normal, view vector and base colour of each pixel of a run, into columns of
+/// its length. Branch-free per pixel (the choices are selects), so it runs in SIMD lanes with
+/// the same operations, hence bits, as pixel by pixel.
+#[multiversion::multiversion(targets(
+    "x86_64+avx512f+avx512vl+avx512dq+avx512bw+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
+    "x86_64+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
+    "x86_64+sse4.2",
+    "aarch64+neon",
+))]
+fn interpolate_run(
+    run: &LitRun,
+    position: [&mut [f32]; 3],
+    normal: [&mut [f32]; 3],
+    view: [&mut [f32]; 3],
+    base_color: [&mut [f32]; 3],
+) {
+    let [px, py, pz] = position;
+    let [nx, ny, nz] = normal;
+    let [vx, vy, vz] = view;
+    let [cx, cy, cz] = base_color;
+    let n = px.len();
+    let (py, pz, nx, ny, nz) = (&mut py[..n], &mut pz[..n], &mut nx[..n], &mut ny[..n], &mut nz[..n]);
+    let (vx, vy, vz, cx, cy, cz) = (&mut vx[..n], &mut vy[..n], &mut vz[..n], &mut cx[..n], &mut cy[..n], &mut cz[..n]);
+    let face = run.face_normal.unwrap_or(Vec3::ZERO);
+    let material_color = run.material_color.unwrap_or(Vec3::ZERO);
+    let (use_face, use_material, ortho) = (run.face_normal.is_some(), run.material_color.is_some(), run.orthographic);
+    for i in 0..n {
+        let (x, y) = ((run.x0 + i as i32) as f32, run.y);
+        let inv = 1.0 / run.divisor.at(x, y);
+        let p = run.position.at(x, y) * inv;
+        // The divisor is positive, so the normal's direction needs no division.
+        let smooth = run.normal.at(x, y).normalize_or_zero() * run.sign;
+        let color = run.color.at(x, y) * inv;
+        let v = (-p).normalize_or_zero();
+        let nrm = if use_face { face } else { smooth };
+        let v = if ortho { Vec3::Z } else { v };
+        let c = if use_material { material_color } else { color };
+        (px[i], py[i], pz[i]) = (p.x, p.y, p.z);
+        (nx[i], ny[i], nz[i]) = (nrm.x, nrm.y, nrm.z);
+        (vx[i], vy[i], vz[i]) = (v.x, v.y, v.z);
+        (cx[i], cy[i], cz[i]) = (c.x, c.y, c.z);
     }
 }
 
