@@ -9,6 +9,7 @@ use super::prepare::{Draw, Mode, Prepared};
 use crate::raster::setup::{setup_triangle, RasterTriangle, Viewport};
 use crate::raster::vertex::{transform, VertexOutput};
 use crate::scene::{LightingModel, Side};
+use crate::shading::lanes::{shade_lanes, Lanes, BATCH};
 use crate::shading::{shade, Components, SurfacePoint};
 use glam::Vec3;
 use rayon::prelude::*;
@@ -76,10 +77,12 @@ impl Prepared<'_> {
         if draw.mode == Mode::Gouraud {
             let material = &self.materials[draw.material];
             let normals = verts.out.view_normal.as_ref().expect("gouraud draws have normals");
+            // Lit in batches of lanes, as the pixels are: the same kernel, the same bits.
             let eval = |sign: f32| -> Vec<Components> {
-                (0..normals.len())
-                    .into_par_iter()
-                    .map(|i| {
+                let mut lit = vec![Components::ZERO; normals.len()];
+                lit.par_chunks_mut(BATCH).enumerate().for_each(|(c, out)| {
+                    let mut lanes = Lanes::<BATCH>::default();
+                    for (k, i) in (c * BATCH..c * BATCH + out.len()).enumerate() {
                         let position = verts.out.view_position[i];
                         let point = SurfacePoint {
                             position,
@@ -87,9 +90,15 @@ impl Prepared<'_> {
                             view: view_vector(self.orthographic, position),
                             base_color: self.base_color(draw, &verts, i as u32),
                         };
-                        shade(self.model, material, &self.lights, &point)
-                    })
-                    .collect()
+                        let lane = lanes.push(material, &point);
+                        debug_assert_eq!(lane, k);
+                    }
+                    shade_lanes(self.model, &self.lights, &mut lanes);
+                    for (k, o) in out.iter_mut().enumerate() {
+                        *o = lanes.components(k, material.emissive);
+                    }
+                });
+                lit
             };
             let front = (draw.side != Side::Back).then(|| eval(1.0));
             let back = (draw.side != Side::Front).then(|| eval(-1.0));
