@@ -4,7 +4,7 @@
 //! the order they were drawn and the LessEqual depth test resolves ties as three.js does (the
 //! later draw wins).
 
-use super::setup::RasterTriangle;
+use super::triangles::TriangleList;
 use super::TILE_SIZE;
 
 pub struct Bins {
@@ -15,18 +15,18 @@ pub struct Bins {
 }
 
 impl Bins {
-    pub fn new(triangles: &[RasterTriangle], width: u32, height: u32) -> Bins {
+    pub fn new<T: TriangleList + ?Sized>(triangles: &T, width: u32, height: u32) -> Bins {
         let tiles_x = width.div_ceil(TILE_SIZE);
         let tiles_y = height.div_ceil(TILE_SIZE);
         let mut lists = vec![Vec::new(); (tiles_x * tiles_y) as usize];
-        for (i, t) in triangles.iter().enumerate() {
+        triangles.for_each(|id, t| {
             let [x0, y0, x1, y1] = t.bounds;
             for ty in y0 / TILE_SIZE..=y1 / TILE_SIZE {
                 for tx in x0 / TILE_SIZE..=x1 / TILE_SIZE {
-                    lists[(ty * tiles_x + tx) as usize].push(i as u32);
+                    lists[(ty * tiles_x + tx) as usize].push(id);
                 }
             }
-        }
+        });
         Bins { tiles_x, tiles_y, lists }
     }
 

@@ -41,6 +41,13 @@ fn outcode(v: Vec4) -> u8 {
     (0..6).fold(0, |code, p| if distance(p, v) < 0.0 { code | 1 << p } else { code })
 }
 
+/// A finite vertex inside all six planes: a triangle of three such vertices is
+/// [`Clipped::Inside`], whatever else holds.
+#[inline]
+pub fn is_inside(v: Vec4) -> bool {
+    v.is_finite() && outcode(v) == 0
+}
+
 /// What clipping made of a triangle. Returned by value: the polygon lives on the stack.
 #[allow(clippy::large_enum_variant)]
 pub enum Clipped {

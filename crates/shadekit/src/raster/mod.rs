@@ -14,6 +14,7 @@ pub mod clip;
 pub mod coverage;
 pub mod setup;
 pub mod tile;
+pub mod triangles;
 pub mod vertex;
 
 /// Sub-pixel precision: coordinates snap to 1/256 pixel (8 fractional bits).

@@ -7,7 +7,7 @@
 //! (in y-down space, for positive area: a *top* edge runs in +x with dy = 0, a *left* edge has
 //! dy < 0), so edges shared by two triangles are covered exactly once.
 
-use super::clip::{clip_triangle, ClipVertex, Clipped};
+use super::clip::{clip_triangle, is_inside, ClipVertex, Clipped};
 use super::SUBPIXEL_ONE;
 use glam::{Vec3, Vec4};
 
@@ -85,6 +85,28 @@ struct ScreenVertex {
     bary: Vec3,
 }
 
+/// A mesh vertex projected once for all its triangles (see [`project_vertex`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ProjectedVertex {
+    pub x: i32,
+    pub y: i32,
+    pub z: f32,
+    pub inv_w: f32,
+    /// Inside the clip volume ([`super::clip::is_inside`]): only then is the rest meaningful.
+    pub inside: bool,
+}
+
+/// Projects a vertex the way set-up projects the corners of an unclipped triangle, so a
+/// triangle of three inside vertices can be set up from these ([`setup_projected`]) with the
+/// same result as from clip space, without projecting each vertex once per triangle.
+pub fn project_vertex(clip: Vec4, viewport: &Viewport) -> ProjectedVertex {
+    if !is_inside(clip) {
+        return ProjectedVertex::default();
+    }
+    let v = viewport.project(&ClipVertex { position: clip, bary: Vec3::ZERO });
+    ProjectedVertex { x: v.x, y: v.y, z: v.z, inv_w: v.inv_w, inside: true }
+}
+
 impl Viewport {
     fn project(&self, v: &ClipVertex) -> ScreenVertex {
         let p = v.position;
@@ -138,6 +160,40 @@ pub fn setup_triangle(
     for i in 1..len {
         sv[i] = viewport.project(&poly[i]);
     }
+    setup_polygon(&sv[..len], viewport, cull, mirrored, draw, triangle, out);
+}
+
+/// [`setup_triangle`] for a triangle whose three vertices are all inside the clip volume
+/// (`v[k].inside`), from their [`project_vertex`] results: the same raster triangle.
+#[inline]
+pub fn setup_projected(
+    v: [&ProjectedVertex; 3],
+    viewport: &Viewport,
+    cull: Cull,
+    mirrored: bool,
+    draw: u32,
+    triangle: u32,
+    out: &mut Vec<RasterTriangle>,
+) {
+    debug_assert!(v.iter().all(|p| p.inside));
+    let bary = [Vec3::X, Vec3::Y, Vec3::Z];
+    let sv: [ScreenVertex; 3] =
+        std::array::from_fn(|k| ScreenVertex { x: v[k].x, y: v[k].y, z: v[k].z, inv_w: v[k].inv_w, bary: bary[k] });
+    setup_polygon(&sv, viewport, cull, mirrored, draw, triangle, out);
+}
+
+/// Facing, culling and the fan of raster triangles of a projected convex polygon.
+#[inline]
+fn setup_polygon(
+    sv: &[ScreenVertex],
+    viewport: &Viewport,
+    cull: Cull,
+    mirrored: bool,
+    draw: u32,
+    triangle: u32,
+    out: &mut Vec<RasterTriangle>,
+) {
+    let len = sv.len();
     // Signed area of the whole polygon decides the facing; fan pieces that disagree after
     // snapping are slivers and are dropped.
     let twice_area = |a: &ScreenVertex, b: &ScreenVertex, c: &ScreenVertex| {

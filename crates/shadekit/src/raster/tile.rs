@@ -7,6 +7,7 @@
 //! expensive shading runs exactly once per covered pixel afterwards.
 
 use super::setup::RasterTriangle;
+use super::triangles::TriangleList;
 use super::SUBPIXEL_ONE;
 
 /// Marks a pixel no triangle covers.
@@ -118,14 +119,14 @@ pub struct TileVisibility {
 
 impl TileVisibility {
     /// Rasterizes `list` (indices into `triangles`, in submission order) over `rect`.
-    pub fn rasterize(triangles: &[RasterTriangle], list: &[u32], rect: [u32; 4]) -> TileVisibility {
+    pub fn rasterize<T: TriangleList + ?Sized>(triangles: &T, list: &[u32], rect: [u32; 4]) -> TileVisibility {
         let width = rect[2] - rect[0] + 1;
         let height = rect[3] - rect[1] + 1;
         let n = (width * height) as usize;
         let mut depth = vec![1.0f32; n];
         let mut triangle = vec![NO_TRIANGLE; n];
         for &id in list {
-            let t = &triangles[id as usize];
+            let t = triangles.get(id);
             let Some(spans) = Spans::new(t, rect) else { continue };
             // Depth is affine on screen: z = Σ eₖ·zₖ / area, stepped along the row in f64.
             let inv_area = 1.0 / t.area as f64;

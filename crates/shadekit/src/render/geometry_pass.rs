@@ -6,7 +6,10 @@
 //! on the number of threads.
 
 use super::prepare::{Draw, Mode, Prepared};
-use crate::raster::setup::{setup_triangle, RasterTriangle, Viewport};
+use crate::raster::setup::{
+    project_vertex, setup_projected, setup_triangle, ProjectedVertex, RasterTriangle, Viewport,
+};
+use crate::raster::triangles::{Chunked, MAX_CHUNK_LEN};
 use crate::raster::vertex::{transform, VertexOutput};
 use crate::scene::{LightingModel, Side};
 use crate::shading::lanes::{shade_lanes, Lanes, BATCH};
@@ -22,6 +25,8 @@ pub struct DrawVertices {
     /// Gouraud: lighting evaluated at each vertex with its normal (front) and negated (back).
     pub gouraud_front: Option<Vec<Components>>,
     pub gouraud_back: Option<Vec<Components>>,
+    /// Each vertex projected to the image once, for the triangles that need no clipping.
+    pub screen: Vec<ProjectedVertex>,
 }
 
 /// What flat shading needs of the original triangle.
@@ -35,13 +40,13 @@ pub struct FaceData {
 
 pub struct GeometryPass {
     pub vertices: Vec<DrawVertices>,
-    pub triangles: Vec<RasterTriangle>,
-    /// Parallel to `triangles` (meaningful for flat draws only).
-    pub faces: Vec<FaceData>,
+    pub triangles: Chunked,
 }
 
-/// Triangles per set-up work item.
-const SETUP_CHUNK: usize = 8192;
+/// Triangles per set-up work item. Clipping turns one triangle into at most 7, so a chunk's
+/// raster triangles stay within [`MAX_CHUNK_LEN`].
+pub const SETUP_CHUNK: usize = 8192;
+const _: () = assert!(SETUP_CHUNK * 7 <= MAX_CHUNK_LEN);
 
 pub fn view_vector(orthographic: bool, p: Vec3) -> Vec3 {
     if orthographic {
@@ -73,7 +78,9 @@ impl Prepared<'_> {
             // three.js multiplies by the default generic attribute (0, 0, 0): black.
             None => vec![Vec3::ZERO; draw.mesh.positions.len()],
         });
-        let mut verts = DrawVertices { out, base_color, gouraud_front: None, gouraud_back: None };
+        let viewport = Viewport { width: self.width, height: self.height };
+        let screen = out.clip.par_iter().with_min_len(4096).map(|c| project_vertex(*c, &viewport)).collect();
+        let mut verts = DrawVertices { out, base_color, gouraud_front: None, gouraud_back: None, screen };
         if draw.mode == Mode::Gouraud {
             let material = &self.materials[draw.material];
             let normals = verts.out.view_normal.as_ref().expect("gouraud draws have normals");
@@ -108,7 +115,8 @@ impl Prepared<'_> {
         verts
     }
 
-    fn face_data(&self, draw: &Draw, verts: &DrawVertices, idx: [u32; 3]) -> FaceData {
+    /// What flat shading needs of triangle `idx` of a draw (used where a draw needs it).
+    pub fn face_data(&self, draw: &Draw, verts: &DrawVertices, idx: [u32; 3]) -> FaceData {
         let p = idx.map(|i| verts.out.view_position[i as usize]);
         let centroid = (p[0] + p[1] + p[2]) / 3.0;
         let mut normal = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
@@ -130,56 +138,60 @@ impl Prepared<'_> {
         face
     }
 
-    /// Sets up triangles `range` (triangle numbers within the draw) of one draw.
-    fn setup_chunk(
+    /// Sets up triangles `range` (triangle numbers within the draw) of one draw into `tris`.
+    fn setup_range(
         &self,
         draw_index: usize,
         draw: &Draw,
         verts: &DrawVertices,
         range: std::ops::Range<usize>,
-    ) -> (Vec<RasterTriangle>, Vec<FaceData>) {
+        tris: &mut Vec<RasterTriangle>,
+    ) {
         let viewport = Viewport { width: self.width, height: self.height };
         let indices = &draw.mesh.indices[draw.first_index + range.start * 3..draw.first_index + range.end * 3];
-        let mut tris = Vec::with_capacity(indices.len() / 3);
-        let mut faces = Vec::new();
-        let needs_face = draw.mode == Mode::Flat || draw.mode == Mode::Unlit && verts.out.view_normal.is_none();
         for (t, idx) in indices.chunks_exact(3).enumerate() {
             let idx = [idx[0], idx[1], idx[2]];
-            let clip = idx.map(|i| verts.out.clip[i as usize]);
-            let before = tris.len();
             let triangle = (range.start + t) as u32;
-            setup_triangle(clip, &viewport, draw.cull(), draw.mirrored, draw_index as u32, triangle, &mut tris);
-            let added = tris.len() - before;
-            if added > 0 {
-                let face = if needs_face { self.face_data(draw, verts, idx) } else { FaceData::default() };
-                faces.extend(std::iter::repeat_n(face, added));
+            let screen = idx.map(|i| &verts.screen[i as usize]);
+            if screen.iter().all(|v| v.inside) {
+                setup_projected(screen, &viewport, draw.cull(), draw.mirrored, draw_index as u32, triangle, tris);
+            } else {
+                let clip = idx.map(|i| verts.out.clip[i as usize]);
+                setup_triangle(clip, &viewport, draw.cull(), draw.mirrored, draw_index as u32, triangle, tris);
             }
         }
-        (tris, faces)
     }
 
     pub fn geometry_pass(&self) -> GeometryPass {
         let vertices: Vec<DrawVertices> = self.draws.par_iter().map(|d| self.vertex_stage(d)).collect();
-        // Set-up work in chunks of at most SETUP_CHUNK triangles, so one big mesh spreads over
-        // the threads too; chunks are concatenated in (draw, triangle) order.
-        let chunks: Vec<(usize, std::ops::Range<usize>)> = self
-            .draws
-            .iter()
-            .enumerate()
-            .flat_map(|(i, d)| {
-                let n = d.index_count / 3;
-                (0..n.div_ceil(SETUP_CHUNK)).map(move |c| (i, c * SETUP_CHUNK..((c + 1) * SETUP_CHUNK).min(n)))
+        // Set-up work in chunks of SETUP_CHUNK triangles in (draw, triangle) order, a chunk
+        // spanning draws where they are small, so one big mesh spreads over the threads and
+        // many small ones do not make many tiny chunks.
+        let mut chunks: Vec<Vec<(usize, std::ops::Range<usize>)>> = vec![Vec::new()];
+        let mut room = SETUP_CHUNK;
+        for (i, d) in self.draws.iter().enumerate() {
+            let (mut start, n) = (0, d.index_count / 3);
+            while start < n {
+                if room == 0 {
+                    chunks.push(Vec::new());
+                    room = SETUP_CHUNK;
+                }
+                let end = n.min(start + room);
+                chunks.last_mut().expect("at least one chunk").push((i, start..end));
+                room -= end - start;
+                start = end;
+            }
+        }
+        let chunks: Vec<Vec<RasterTriangle>> = chunks
+            .into_par_iter()
+            .map(|segments| {
+                let mut tris = Vec::new();
+                for (i, range) in segments {
+                    self.setup_range(i, &self.draws[i], &vertices[i], range, &mut tris);
+                }
+                tris
             })
             .collect();
-        let per_draw: Vec<(Vec<RasterTriangle>, Vec<FaceData>)> =
-            chunks.into_par_iter().map(|(i, range)| self.setup_chunk(i, &self.draws[i], &vertices[i], range)).collect();
-        let total = per_draw.iter().map(|(t, _)| t.len()).sum();
-        let mut triangles = Vec::with_capacity(total);
-        let mut faces = Vec::with_capacity(total);
-        for (t, f) in per_draw {
-            triangles.extend(t);
-            faces.extend(f);
-        }
-        GeometryPass { vertices, triangles, faces }
+        GeometryPass { vertices, triangles: Chunked::new(chunks) }
     }
 }

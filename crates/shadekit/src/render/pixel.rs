@@ -13,6 +13,7 @@
 use super::geometry_pass::{FaceData, GeometryPass};
 use super::prepare::{Draw, Mode, Prepared};
 use crate::raster::setup::RasterTriangle;
+use crate::raster::triangles::TriangleList;
 use crate::raster::SUBPIXEL_ONE;
 use crate::scene::{LightingModel, MaterialKind};
 use crate::shading::lanes::{shade_lanes, Lanes, Soa3, BATCH};
@@ -94,11 +95,12 @@ fn weight_planes(t: &RasterTriangle, origin: (u32, u32)) -> [Plane<f32>; 3] {
 impl Prepared<'_> {
     /// Sets up the shading of visible triangle `id`.
     pub fn triangle_shader<'a>(&'a self, pass: &'a GeometryPass, id: u32) -> TriangleShader<'a> {
-        let t = &pass.triangles[id as usize];
+        let t = pass.triangles.get(id);
         let draw = &self.draws[t.draw as usize];
         let verts = &pass.vertices[t.draw as usize];
         let first = draw.first_index + t.triangle as usize * 3;
         let idx = [draw.mesh.indices[first], draw.mesh.indices[first + 1], draw.mesh.indices[first + 2]];
+        let needs_face = draw.mode == Mode::Flat || draw.mode == Mode::Unlit && verts.out.view_normal.is_none();
         let origin = (t.bounds[0], t.bounds[1]);
         let w = weight_planes(t, origin);
         let divisor = Plane::weighted(&w, [1.0f32; 3]);
@@ -127,7 +129,7 @@ impl Prepared<'_> {
             id,
             draw,
             material: &self.materials[draw.material],
-            face: pass.faces[id as usize],
+            face: if needs_face { self.face_data(draw, verts, idx) } else { FaceData::default() },
             back_facing: t.back_facing,
             origin,
             divisor,

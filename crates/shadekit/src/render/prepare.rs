@@ -10,6 +10,7 @@ use super::RenderError;
 use crate::geometry::Mesh;
 use crate::image::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 use crate::raster::setup::Cull;
+use crate::raster::triangles::MAX_CHUNKS;
 use crate::scene::{DrawOrder, LightingModel, MaterialKind, Scene, Shading, Side, ToneMapping};
 use crate::shading::{tonemap, LightSet, SurfaceMaterial};
 use glam::{DMat3, DVec3, Mat3, Mat4, Vec3};
@@ -64,6 +65,11 @@ pub struct Prepared<'s> {
     pub materials: Vec<SurfaceMaterial>,
     pub draws: Vec<Draw<'s>>,
 }
+
+/// The most triangles one frame draws: raster triangle ids are 32 bits (set-up chunk, index
+/// within it; see `raster::triangles`). Ten times the loaders' default limit.
+pub const MAX_DRAWN_TRIANGLES: usize = 500_000_000;
+const _: () = assert!(MAX_DRAWN_TRIANGLES.div_ceil(super::geometry_pass::SETUP_CHUNK) < MAX_CHUNKS);
 
 pub fn prepare<'s>(scene: &'s Scene, size: [u32; 2]) -> Result<Prepared<'s>, RenderError> {
     let [width, height] = size;
@@ -175,6 +181,12 @@ pub fn prepare<'s>(scene: &'s Scene, size: [u32; 2]) -> Result<Prepared<'s>, Ren
     }
     if let Some(problem) = problem {
         return Err(RenderError::Unsupported(problem));
+    }
+    let triangles: usize = draws.iter().map(|d| d.index_count / 3).sum();
+    if triangles > MAX_DRAWN_TRIANGLES {
+        return Err(RenderError::Unsupported(format!(
+            "{triangles} triangles to draw: more than the {MAX_DRAWN_TRIANGLES} a frame can hold"
+        )));
     }
     Ok(Prepared {
         width,
