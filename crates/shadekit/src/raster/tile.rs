@@ -3,8 +3,8 @@
 //! For each tile, triangles are walked in submission order over the intersection of their
 //! bounds with the tile. A pixel is covered when all three edge functions at its centre are
 //! positive, or zero on a top-left edge. The depth test is three.js's `LessEqual` against a
-//! buffer cleared to 1. The result is, per pixel, the id of the visible triangle, so the
-//! expensive shading runs exactly once per covered pixel afterwards.
+//! buffer cleared to 1. The result is, per pixel, which triangle is visible (its position in
+//! the tile's list), so the expensive shading runs exactly once per covered pixel afterwards.
 
 use super::setup::RasterTriangle;
 use super::triangles::TriangleList;
@@ -114,6 +114,8 @@ pub struct TileVisibility {
     pub rect: [u32; 4],
     pub width: u32,
     pub depth: Vec<f32>,
+    /// Per pixel, row-major: the position in the rasterized list of the visible triangle, or
+    /// [`NO_TRIANGLE`].
     pub triangle: Vec<u32>,
 }
 
@@ -125,8 +127,9 @@ impl TileVisibility {
         let n = (width * height) as usize;
         let mut depth = vec![1.0f32; n];
         let mut triangle = vec![NO_TRIANGLE; n];
-        for &id in list {
+        for (position, &id) in list.iter().enumerate() {
             let t = triangles.get(id);
+            let position = position as u32;
             let Some(spans) = Spans::new(t, rect) else { continue };
             // Depth is affine on screen: z = Σ eₖ·zₖ / area, stepped along the row in f64.
             let inv_area = 1.0 / t.area as f64;
@@ -141,7 +144,7 @@ impl TileVisibility {
                     let z = (z_row + dz * i as f64) as f32;
                     let pass = z <= depth[i];
                     depth[i] = if pass { z } else { depth[i] };
-                    triangle[i] = if pass { id } else { triangle[i] };
+                    triangle[i] = if pass { position } else { triangle[i] };
                 }
             });
         }

@@ -74,8 +74,16 @@ enum BandPixels<'f> {
     Gray16(&'f mut [u16]),
 }
 
-/// How many triangle set-ups a tile keeps (round-robin replacement).
-const SHADER_CACHE: usize = 4;
+/// What a band's tiles reuse: the lit-pixel batch and the map from a tile's triangles to
+/// their shading set-ups.
+#[derive(Default)]
+struct TileScratch {
+    batch: Box<pixel::LitBatch>,
+    /// Per position in the tile's list, the index of its set-up, or [`NO_SLOT`].
+    slot_of: Vec<u32>,
+}
+
+const NO_SLOT: u32 = u32::MAX;
 
 /// The EXR's float layers besides depth: the final colour, the four terms, the normal.
 const FLOAT_LAYERS: [(&str, &[&str]); 6] = [
@@ -186,7 +194,7 @@ impl<'s> Renderer<'s> {
             .enumerate()
             .map(|(ty, mut band)| {
                 let mut non_finite = Vec::new();
-                let mut batch = Box::<pixel::LitBatch>::default();
+                let mut scratch = TileScratch::default();
                 for tx in 0..tiles_x {
                     let i = ty * tiles_x + tx;
                     self.render_tile(
@@ -194,7 +202,7 @@ impl<'s> Renderer<'s> {
                         &bins.lists[i],
                         bins.tile_rect(i, p.width, p.height),
                         &mut band,
-                        &mut batch,
+                        &mut scratch,
                         &mut non_finite,
                     );
                 }
@@ -217,18 +225,19 @@ impl<'s> Renderer<'s> {
         list: &[u32],
         rect: [u32; 4],
         band: &mut Band,
-        batch: &mut pixel::LitBatch,
+        scratch: &mut TileScratch,
         non_finite: &mut Vec<(u32, u32)>,
     ) {
+        let batch = &mut scratch.batch;
         let p = &self.prepared;
         let vis = TileVisibility::rasterize(&pass.triangles, list, rect);
         let stride = p.width as usize;
         let background = p.background_bytes();
         let background_linear = p.background_linear();
-        // The last few triangles' shading set-ups: pixels come in runs of the same triangle,
-        // interleaved at edges.
-        let mut shaders: Vec<pixel::TriangleShader> = Vec::with_capacity(SHADER_CACHE);
-        let mut next_slot = 0;
+        // The shading set-up of each visible triangle, made when its first pixel comes.
+        let mut shaders: Vec<pixel::TriangleShader> = Vec::new();
+        scratch.slot_of.clear();
+        scratch.slot_of.resize(list.len(), NO_SLOT);
         let width = (rect[2] - rect[0] + 1) as usize;
         for (py, row) in (rect[1]..).zip(vis.triangle.chunks_exact(width)) {
             // Runs of pixels of one triangle (or of none) along the row.
@@ -250,19 +259,12 @@ impl<'s> Renderer<'s> {
                     }
                     continue;
                 }
-                let slot = match shaders.iter().position(|s| s.id() == id) {
-                    Some(slot) => slot,
-                    None if shaders.len() < SHADER_CACHE => {
-                        shaders.push(p.triangle_shader(pass, id));
-                        shaders.len() - 1
-                    }
-                    None => {
-                        let slot = next_slot;
-                        next_slot = (next_slot + 1) % SHADER_CACHE;
-                        shaders[slot] = p.triangle_shader(pass, id);
-                        slot
-                    }
-                };
+                let slot = &mut scratch.slot_of[id as usize];
+                if *slot == NO_SLOT {
+                    *slot = shaders.len() as u32;
+                    shaders.push(p.triangle_shader(pass, list[id as usize]));
+                }
+                let slot = *slot as usize;
                 let shader = &shaders[slot];
                 if p.lit_per_pixel(shader) {
                     let mut done = 0;
@@ -292,22 +294,26 @@ impl<'s> Renderer<'s> {
         }
         let p = &self.prepared;
         p.light_batch(batch);
+        let stride = p.width as usize;
         if self.options.aovs.is_empty() && band.floats.is_empty() {
             // Only the colour: no sample to build.
-            for i in 0..batch.len() {
-                let (px, py) = batch.pixels[i];
-                let at = ((py - band.y0) as usize * p.width as usize + px as usize) * 3;
-                let sum = batch.lanes.components(i, batch.emissive.get(i)).sum();
-                let finite = sum.is_finite();
-                band.color[at..at + 3].copy_from_slice(&if finite { p.output_bytes(sum) } else { [0; 3] });
-                if !finite {
-                    non_finite.push((px, py));
+            for (first, x0, y, count) in batch.runs() {
+                let row = (y - band.y0) as usize * stride + x0 as usize;
+                let pixels = band.color[row * 3..(row + count) * 3].chunks_exact_mut(3);
+                for (i, pixel) in (first..first + count).zip(pixels) {
+                    let sum = batch.components(i).sum();
+                    let finite = sum.is_finite();
+                    pixel.copy_from_slice(&if finite { p.output_bytes(sum) } else { [0; 3] });
+                    if !finite {
+                        non_finite.push((x0 + (i - first) as u32, y));
+                    }
                 }
             }
         } else {
-            for i in 0..batch.len() {
-                let (px, py) = batch.pixels[i];
-                self.write_sample(px, py, &batch.sample(i), band, non_finite);
+            for (first, x0, y, count) in batch.runs() {
+                for i in first..first + count {
+                    self.write_sample(x0 + (i - first) as u32, y, &batch.sample(i), band, non_finite);
+                }
             }
         }
         batch.clear();

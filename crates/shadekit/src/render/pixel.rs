@@ -56,7 +56,6 @@ where
 
 /// A triangle's shading inputs, set up once and evaluated at each of its pixels.
 pub struct TriangleShader<'a> {
-    id: u32,
     draw: &'a Draw<'a>,
     material: &'a SurfaceMaterial,
     face: FaceData,
@@ -68,12 +67,6 @@ pub struct TriangleShader<'a> {
     normal: Option<Plane<Vec3>>,
     color: Option<Plane<Vec3>>,
     gouraud: Option<[Plane<Vec3>; 4]>,
-}
-
-impl<'a> TriangleShader<'a> {
-    pub fn id(&self) -> u32 {
-        self.id
-    }
 }
 
 /// The planes of λₖ/wₖ (k = 0, 1, 2) over pixel coordinates relative to `origin`.
@@ -126,7 +119,6 @@ impl Prepared<'_> {
             None
         };
         TriangleShader {
-            id,
             draw,
             material: &self.materials[draw.material],
             face: if needs_face { self.face_data(draw, verts, idx) } else { FaceData::default() },
@@ -187,10 +179,8 @@ impl Prepared<'_> {
         b.kd[lanes.clone()].fill(m.kd);
         b.ks[lanes.clone()].fill(m.ks);
         b.len += count;
-        batch.emissive.fill(lanes.clone(), m.emissive);
-        for (i, p) in batch.pixels[lanes].iter_mut().enumerate() {
-            *p = (x0 + i as u32, py);
-        }
+        batch.emissive.fill(lanes, m.emissive);
+        batch.runs.push((x0, py, count as u32));
     }
 
     /// Lights a full or final [`LitBatch`]; lane `i`'s sample is then [`LitBatch::sample`].
@@ -296,13 +286,15 @@ fn interpolate_run(
 /// Up to [`BATCH`] pixels waiting for their lighting, as lanes.
 pub struct LitBatch {
     pub lanes: Lanes<BATCH>,
-    pub emissive: Soa3<BATCH>,
-    pub pixels: [(u32, u32); BATCH],
+    /// Each lane's emitted term (its material's).
+    emissive: Soa3<BATCH>,
+    /// The row runs the lanes came from, in lane order: `(x0, y, count)`.
+    runs: Vec<(u32, u32, u32)>,
 }
 
 impl Default for LitBatch {
     fn default() -> Self {
-        LitBatch { lanes: Lanes::default(), emissive: Soa3::ZERO, pixels: [(0, 0); BATCH] }
+        LitBatch { lanes: Lanes::default(), emissive: Soa3::ZERO, runs: Vec::with_capacity(BATCH) }
     }
 }
 
@@ -317,13 +309,29 @@ impl LitBatch {
 
     pub fn clear(&mut self) {
         self.lanes.len = 0;
+        self.runs.clear();
+    }
+
+    /// The batch's runs as `(first lane, x0, y, count)`.
+    pub fn runs(&self) -> impl Iterator<Item = (usize, u32, u32, usize)> + '_ {
+        self.runs.iter().scan(0, |lane, &(x0, y, count)| {
+            let first = *lane;
+            *lane += count as usize;
+            Some((first, x0, y, count as usize))
+        })
+    }
+
+    /// Lane `i`'s terms, once lit.
+    #[inline]
+    pub fn components(&self, i: usize) -> Components {
+        self.lanes.components(i, self.emissive.get(i))
     }
 
     /// Lane `i`'s sample, once lit.
     #[inline]
     pub fn sample(&self, i: usize) -> Sample {
         Sample {
-            components: self.lanes.components(i, self.emissive.get(i)),
+            components: self.components(i),
             normal: self.lanes.normal.get(i),
             view_depth: -self.lanes.position.z[i],
         }
