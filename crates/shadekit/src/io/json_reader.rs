@@ -1,8 +1,9 @@
-//! A strict reader over a parsed `serde_json::Value` that always knows where it is.
+//! A strict reader over a parsed JSON tree (`io/json`) that always knows where it is.
 //!
-//! The scene file is parsed into a `Value` first (so syntax errors keep their line and column),
+//! The scene file is parsed into a tree first (so syntax errors keep their line and column),
 //! then walked with [`At`] (a value plus its RFC 6901 JSON pointer) and [`Obj`] (an object plus
-//! its pointer). Every accessor checks the JSON type ("expected a number, found a string"), that
+//! its pointer). The elements of an array are read in a loop without a pointer each; the
+//! pointer of an element is built only for its error. Every accessor checks the JSON type ("expected a number, found a string"), that
 //! numbers are finite (also after narrowing to f32), and the value's range; [`Obj::only`] checks an
 //! object against the keys its kind allows, so a typo is an error that names the key instead of
 //! a silently ignored field (the native loader's policy; the three.js loader warns about unknown
@@ -10,8 +11,8 @@
 //! caller attaches the file name. Shared by both JSON loaders. Nothing here panics on any input.
 
 use crate::color::{parse_hex, Rgb};
+use crate::io::json::{Array, Json, Object, Value};
 use glam::DVec3;
-use serde_json::{Map, Value};
 
 /// A semantic error in the file: where (JSON pointer) and what.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -28,7 +29,7 @@ pub(crate) fn escape_token(token: &str) -> String {
 }
 
 /// "a number", "a string", ...: the JSON type of a value, for messages.
-pub(crate) fn type_name(value: &Value) -> &'static str {
+pub(crate) fn type_name(value: Value) -> &'static str {
     match value {
         Value::Null => "null",
         Value::Bool(_) => "a boolean",
@@ -47,14 +48,14 @@ fn quoted_list(names: &[&str]) -> String {
 /// A value of the file and its JSON pointer.
 #[derive(Clone, Debug)]
 pub(crate) struct At<'a> {
-    pub value: &'a Value,
+    pub value: Value<'a>,
     pub pointer: String,
 }
 
 impl<'a> At<'a> {
     /// The whole document (pointer `""`).
-    pub fn root(value: &'a Value) -> Self {
-        At { value, pointer: String::new() }
+    pub fn root(json: &'a Json) -> Self {
+        At { value: json.value(), pointer: String::new() }
     }
 
     /// An error at this value.
@@ -67,13 +68,13 @@ impl<'a> At<'a> {
     }
 
     /// The element `index` of an array value (the caller knows it exists).
-    pub fn index(&self, index: usize, value: &'a Value) -> At<'a> {
+    pub fn index(&self, index: usize, value: Value<'a>) -> At<'a> {
         At { value, pointer: format!("{}/{index}", self.pointer) }
     }
 
     /// The element `index` of an array value with its pointer (the array itself if there is none).
     pub fn element(&self, index: usize) -> At<'a> {
-        match self.value.get(index) {
+        match self.value.as_array().and_then(|a| a.get(index)) {
             Some(value) => self.index(index, value),
             None => self.clone(),
         }
@@ -87,7 +88,7 @@ impl<'a> At<'a> {
     }
 
     /// The raw elements of an array.
-    pub fn array(&self) -> Res<&'a [Value]> {
+    pub fn array(&self) -> Res<Array<'a>> {
         match self.value {
             Value::Array(items) => Ok(items),
             _ => Err(self.type_err("an array")),
@@ -118,13 +119,7 @@ impl<'a> At<'a> {
 
     /// A finite number that stays finite as an f32.
     pub fn f32(&self) -> Res<f32> {
-        let v = self.f64()?;
-        let narrow = v as f32;
-        if narrow.is_finite() {
-            Ok(narrow)
-        } else {
-            Err(self.err(format!("{v} is too large (numbers are stored as 32-bit floats)")))
-        }
+        narrow_f32(self.f64()?).map_err(|m| self.err(m))
     }
 
     /// A finite number satisfying `ok`; `rule` completes "must be ..." in the message.
@@ -233,7 +228,7 @@ impl<'a> At<'a> {
 /// An object of the file and its JSON pointer.
 #[derive(Clone, Debug)]
 pub(crate) struct Obj<'a> {
-    pub map: &'a Map<String, Value>,
+    pub map: &'a Object,
     pub pointer: String,
 }
 
@@ -252,7 +247,7 @@ impl<'a> Obj<'a> {
     /// (e.g. `specular` on a Lambert material).
     pub fn only_with(&self, allowed: &[&str], hint: impl Fn(&str) -> Option<String>) -> Res<()> {
         for key in self.map.keys() {
-            if !allowed.contains(&key.as_str()) {
+            if !allowed.contains(&key) {
                 let pointer = self.key_pointer(key);
                 let message = hint(key)
                     .unwrap_or_else(|| format!("unknown key \"{key}\" (allowed here: {})", quoted_list(allowed)));
@@ -267,7 +262,7 @@ impl<'a> Obj<'a> {
     }
 
     pub fn get(&self, key: &str) -> Option<At<'a>> {
-        self.map.get(key).map(|value| At { value, pointer: self.key_pointer(key) })
+        self.map.get(key).map(|value| At { value: value.value(), pointer: self.key_pointer(key) })
     }
 
     /// A required field.
@@ -307,17 +302,38 @@ impl<'a> Obj<'a> {
     }
 }
 
-/// A flat array of finite numbers, narrowed to f32; the pointer of a bad element names it.
-pub(crate) fn flat_f32(at: &At) -> Res<Vec<f32>> {
+/// A finite number as an f32, or why it is not one.
+fn narrow_f32(v: f64) -> Result<f32, String> {
+    let narrow = v as f32;
+    if narrow.is_finite() {
+        Ok(narrow)
+    } else {
+        Err(format!("{v} is too large (numbers are stored as 32-bit floats)"))
+    }
+}
+
+/// Every element of an array as a finite number, passed through `read` (the value to keep, or
+/// why the number does not fit); the pointer of a bad element names it.
+pub(crate) fn map_numbers<T>(at: &At, mut read: impl FnMut(f64) -> Result<T, String>) -> Res<Vec<T>> {
     let items = at.array()?;
     let mut out = Vec::with_capacity(items.len());
     for (i, v) in items.iter().enumerate() {
-        match v.as_f64() {
-            Some(x) if x.is_finite() && (x as f32).is_finite() => out.push(x as f32),
-            _ => return Err(at.index(i, v).f32().err().unwrap_or_else(|| at.index(i, v).err("invalid number"))),
+        let kept = match v.as_f64() {
+            Some(x) if x.is_finite() => read(x),
+            // Not a number, or not finite: the element's own reader says which.
+            _ => return Err(at.index(i, v).f64().err().unwrap_or_else(|| at.index(i, v).err("invalid number"))),
+        };
+        match kept {
+            Ok(x) => out.push(x),
+            Err(message) => return Err(at.index(i, v).err(message)),
         }
     }
     Ok(out)
+}
+
+/// A flat array of finite numbers, narrowed to f32; the pointer of a bad element names it.
+pub(crate) fn flat_f32(at: &At) -> Res<Vec<f32>> {
+    map_numbers(at, narrow_f32)
 }
 
 /// A flat array of whole numbers in `0..=u32::MAX` (mesh indices).
@@ -325,7 +341,7 @@ pub(crate) fn flat_u32(at: &At) -> Res<Vec<u32>> {
     let items = at.array()?;
     let mut out = Vec::with_capacity(items.len());
     for (i, v) in items.iter().enumerate() {
-        match v.as_u64() {
+        match v.as_number().and_then(|n| n.as_u64()) {
             Some(x) if x <= u32::MAX as u64 => out.push(x as u32),
             Some(x) => return Err(at.index(i, v).err(format!("index {x} is too large"))),
             None => {
@@ -359,16 +375,20 @@ pub(crate) fn orthographic_extents(o: &Obj) -> Res<(f64, f64, f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use serde_json::json;
+    use crate::io::json::parse::from_str;
 
-    fn at(v: &Value) -> At<'_> {
-        At { value: v, pointer: "/x".into() }
+    fn j(text: &str) -> Json {
+        from_str(text).unwrap()
+    }
+
+    fn at(v: &Json) -> At<'_> {
+        At { value: v.value(), pointer: "/x".into() }
     }
 
     #[test]
     fn pointer_tokens_are_escaped() {
         assert_eq!(escape_token("a/b~c"), "a~1b~0c");
-        let v = json!({"a/b": 1, "ok": 2});
+        let v = j(r#"{"a/b": 1, "ok": 2}"#);
         let o = At::root(&v).object().unwrap();
         let e = o.only(&["ok"]).unwrap_err();
         assert_eq!(e.pointer, "/a~1b");
@@ -378,74 +398,74 @@ mod tests {
 
     #[test]
     fn wrong_types_name_both_types() {
-        let v = json!("5");
+        let v = j(r#""5""#);
         let e = at(&v).f64().unwrap_err();
         assert_eq!(e.message, "expected a number, found a string");
         assert_eq!(e.pointer, "/x");
-        let v = json!([1, 2]);
+        let v = j(r#"[1, 2]"#);
         assert_eq!(at(&v).object().unwrap_err().message, "expected an object, found an array");
-        let v = json!(null);
+        let v = j(r#"null"#);
         assert_eq!(at(&v).bool().unwrap_err().message, "expected a boolean, found null");
     }
 
     #[test]
     fn f32_overflow_is_an_error() {
-        let v = json!(1e300);
+        let v = j(r#"1e300"#);
         assert!(at(&v).f64().is_ok());
         assert!(at(&v).f32().unwrap_err().message.contains("too large"));
     }
 
     #[test]
     fn colours_hex_and_triples() {
-        let v = json!("#ff0000");
+        let v = j(r##""#ff0000""##);
         assert_eq!(at(&v).color().unwrap(), Rgb::new(1.0, 0.0, 0.0));
-        let v = json!([0.5, 2.0, 0]);
+        let v = j(r#"[0.5, 2.0, 0]"#);
         assert_eq!(at(&v).color().unwrap(), Rgb::new(0.5, 2.0, 0.0));
-        let v = json!([0.5, -0.1, 0]);
+        let v = j(r#"[0.5, -0.1, 0]"#);
         let e = at(&v).color().unwrap_err();
         assert_eq!(e.pointer, "/x/1");
-        let v = json!("red");
+        let v = j(r#""red""#);
         assert!(at(&v).color().is_err());
-        let v = json!([1, 1]);
+        let v = j(r#"[1, 1]"#);
         assert!(at(&v).color().is_err());
-        let v = json!(7);
+        let v = j(r#"7"#);
         assert!(at(&v).color().unwrap_err().message.contains("found a number"));
     }
 
     #[test]
     fn segments_floor_and_reject_negatives() {
-        assert_eq!(at(&json!(7.9)).segments().unwrap(), 7);
-        assert_eq!(at(&json!(0)).segments().unwrap(), 0);
-        assert!(at(&json!(-1)).segments().is_err());
-        assert!(at(&json!(1e20)).segments().is_err());
-        assert!(at(&json!("3")).segments().is_err());
+        assert_eq!(at(&j(r#"7.9"#)).segments().unwrap(), 7);
+        assert_eq!(at(&j(r#"0"#)).segments().unwrap(), 0);
+        assert!(at(&j(r#"-1"#)).segments().is_err());
+        assert!(at(&j(r#"1e20"#)).segments().is_err());
+        assert!(at(&j(r#""3""#)).segments().is_err());
     }
 
     #[test]
     fn positive_integers() {
-        assert_eq!(at(&json!(800)).positive_integer().unwrap(), 800);
-        assert!(at(&json!(0)).positive_integer().is_err());
-        assert!(at(&json!(1.5)).positive_integer().is_err());
-        assert!(at(&json!(-3)).positive_integer().is_err());
+        assert_eq!(at(&j(r#"800"#)).positive_integer().unwrap(), 800);
+        assert!(at(&j(r#"0"#)).positive_integer().is_err());
+        assert!(at(&j(r#"1.5"#)).positive_integer().is_err());
+        assert!(at(&j(r#"-3"#)).positive_integer().is_err());
     }
 
     #[test]
     fn vectors_need_three_numbers() {
-        assert_eq!(at(&json!([1, 2, 3])).vec3().unwrap(), DVec3::new(1.0, 2.0, 3.0));
-        assert!(at(&json!([1, 2])).vec3().is_err());
-        let e = at(&json!([1, "2", 3])).vec3().unwrap_err();
+        assert_eq!(at(&j(r#"[1, 2, 3]"#)).vec3().unwrap(), DVec3::new(1.0, 2.0, 3.0));
+        assert!(at(&j(r#"[1, 2]"#)).vec3().is_err());
+        let e = at(&j(r#"[1, "2", 3]"#)).vec3().unwrap_err();
         assert_eq!(e.pointer, "/x/1");
     }
 
     #[test]
     fn one_of_lists_the_options() {
-        let e = at(&json!("fancy")).one_of(&["flat", "phong"]).unwrap_err();
+        let e = at(&j(r#""fancy""#)).one_of(&["flat", "phong"]).unwrap_err();
         assert_eq!(e.message, "expected one of \"flat\", \"phong\", found \"fancy\"");
     }
 
     #[test]
     fn required_and_optional_fields() {
-        let v = json!({"a": 1});
+        let v = j(r#"{"a": 1}"#);
         let o = at(&v).object().unwrap();
         assert_eq!(o.f64_or("a", 5.0).unwrap(), 1.0);
         assert_eq!(o.f64_or("b", 5.0).unwrap(), 5.0);
@@ -456,17 +476,63 @@ mod tests {
 
     #[test]
     fn flat_arrays_point_at_the_bad_element() {
-        let v = json!([0, 1, 2.5]);
+        let v = j(r#"[0, 1, 2.5]"#);
         assert_eq!(flat_f32(&at(&v)).unwrap(), vec![0.0, 1.0, 2.5]);
         let e = flat_u32(&at(&v)).unwrap_err();
         assert_eq!(e.pointer, "/x/2");
-        let v = json!([0, -1]);
+        let v = j(r#"[0, -1]"#);
         assert_eq!(flat_u32(&at(&v)).unwrap_err().pointer, "/x/1");
-        let v = json!([0, "a"]);
+        let v = j(r#"[0, "a"]"#);
         let e = flat_f32(&at(&v)).unwrap_err();
         assert_eq!(e.pointer, "/x/1");
         assert_eq!(e.message, "expected a number, found a string");
-        let v = json!([0, 1e300]);
+        let v = j(r#"[0, 1e300]"#);
         assert!(flat_f32(&at(&v)).unwrap_err().message.contains("too large"));
+    }
+
+    #[test]
+    fn compact_number_arrays_read_like_any_other() {
+        let v = j("[0.5, 1, 1e300, 2]");
+        assert!(matches!(v, Json::Numbers(_)), "{v:?}");
+        let e = flat_f32(&at(&v)).unwrap_err();
+        assert_eq!(e.pointer, "/x/2");
+        assert!(e.message.contains("too large"), "{}", e.message);
+        assert_eq!(at(&v).element(1).f64().unwrap(), 1.0);
+        assert_eq!(at(&v).element(1).pointer, "/x/1");
+        assert_eq!(at(&v).element(9).pointer, "/x");
+        let items = at(&v).items().unwrap();
+        assert_eq!(items.iter().map(|a| a.pointer.as_str()).collect::<Vec<_>>(), ["/x/0", "/x/1", "/x/2", "/x/3"]);
+        assert_eq!(at(&v).object().unwrap_err().message, "expected an object, found an array");
+        assert_eq!(
+            map_numbers(&at(&v), |x| if x < 2.0 { Ok(x) } else { Err(format!("{x} is big")) }).unwrap_err().pointer,
+            "/x/2"
+        );
+    }
+
+    #[test]
+    fn compact_index_arrays_stay_exact_integers() {
+        let big = j("[0, 16777217, 4294967295]");
+        assert_eq!(flat_u32(&at(&big)).unwrap(), [0, 16_777_217, u32::MAX]);
+        // Written as a float, a whole number is still not an index (as with serde_json's Value).
+        let e = flat_u32(&at(&j("[0, 1, 3.0, 4]"))).unwrap_err();
+        assert_eq!(e.pointer, "/x/2");
+        assert_eq!(e.message, "expected a non-negative whole number, found 3");
+        let e = flat_u32(&at(&j("[0, 4294967296]"))).unwrap_err();
+        assert_eq!((e.pointer.as_str(), e.message.as_str()), ("/x/1", "index 4294967296 is too large"));
+        let e = flat_u32(&at(&j("[0, 18446744073709551615]"))).unwrap_err();
+        assert_eq!(e.message, "index 18446744073709551615 is too large");
+    }
+
+    #[test]
+    fn nested_and_mixed_arrays_point_at_the_element() {
+        let v = j(r#"{"m": [[1, 2], [3, "x"], {"k": [true]}]}"#);
+        let m = At::root(&v).object().unwrap().req("m").unwrap();
+        let rows = m.items().unwrap();
+        assert_eq!(flat_f32(&rows[0]).unwrap(), [1.0, 2.0]);
+        let e = flat_f32(&rows[1]).unwrap_err();
+        assert_eq!((e.pointer.as_str(), e.message.as_str()), ("/m/1/1", "expected a number, found a string"));
+        let k = rows[2].object().unwrap().req("k").unwrap();
+        assert_eq!(flat_f32(&k).unwrap_err().pointer, "/m/2/k/0");
+        assert_eq!(m.element(1).element(0).f64().unwrap(), 3.0);
     }
 }

@@ -6,13 +6,16 @@
 //! native scenes (DESIGN.md §4) or, when `metadata.type` is `"Object"`, three.js JSON scenes
 //! (`Object3D.toJSON()`; the doc of `io/threejs` lists how every field is treated); glTF/GLB and
 //! OBJ are recognised and refused with a clear "not supported yet" error until their loaders
-//! land. Both JSON loaders walk the parsed document with the pointer-tracking reader of
+//! land. A `.json` file is parsed as it is read (`io/file.rs`) into the compact tree of
+//! `io/json`, and both JSON loaders walk that tree with the pointer-tracking reader of
 //! `io/json_reader.rs`. Everything a loader returns is validated (finite numbers, indices in
 //! range, references resolved, limits respected), and every failure is a [`LoadError`] naming the
 //! file and the place; a warning (something ignored) is one line in the same
 //! `FILE: at /pointer: message` form. No input makes this code panic.
 
 pub mod error;
+mod file;
+pub(crate) mod json;
 pub(crate) mod json_reader;
 pub mod limits;
 mod native;
@@ -24,8 +27,7 @@ pub use error::LoadError;
 pub use limits::Limits;
 
 use crate::scene::Scene;
-use serde_json::Value;
-use std::io::Read;
+use json::{Json, Value};
 use std::path::Path;
 
 /// The formats [`load`] tells apart.
@@ -82,21 +84,30 @@ pub fn load(path: &Path, limits: &Limits) -> Result<Scene, LoadError> {
 /// Loads a scene or model file with `options`, returning the loader's warnings too.
 pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Loaded, LoadError> {
     let limits = &options.limits;
-    let bytes = read_limited(path, limits)?;
-    let format = match extension(path).as_deref() {
-        Some("json") => Format::Json,
-        Some("gltf") => Format::Gltf,
-        Some("glb") => Format::Glb,
-        Some("obj") => Format::Obj,
-        other => sniff(&bytes).ok_or_else(|| LoadError::File {
-            file: path.to_path_buf(),
-            message: match other {
-                Some(ext) => {
-                    format!("unknown file type \".{ext}\" (expected .json, .gltf, .glb or .obj)")
-                }
-                None => "unknown file type (expected .json, .gltf, .glb or .obj)".into(),
-            },
-        })?,
+    let ext = extension(path);
+    let by_extension = match ext.as_deref() {
+        Some("json") => Some(Format::Json),
+        Some("gltf") => Some(Format::Gltf),
+        Some("glb") => Some(Format::Glb),
+        Some("obj") => Some(Format::Obj),
+        _ => None,
+    };
+    // JSON by name streams into its tree; anything else is read whole first.
+    let (format, bytes) = match by_extension {
+        Some(Format::Json) => (Format::Json, None),
+        known => {
+            let bytes = file::read_limited(path, limits)?;
+            let format = known.or_else(|| sniff(&bytes)).ok_or_else(|| LoadError::File {
+                file: path.to_path_buf(),
+                message: match &ext {
+                    Some(ext) => {
+                        format!("unknown file type \".{ext}\" (expected .json, .gltf, .glb or .obj)")
+                    }
+                    None => "unknown file type (expected .json, .gltf, .glb or .obj)".into(),
+                },
+            })?;
+            (format, Some(bytes))
+        }
     };
     let unsupported =
         |what: &str| LoadError::File { file: path.to_path_buf(), message: format!("{what} are not supported yet") };
@@ -104,11 +115,10 @@ pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Loaded, LoadError
         Format::Gltf | Format::Glb => Err(unsupported("glTF files")),
         Format::Obj => Err(unsupported("OBJ files")),
         Format::Json => {
-            let text = String::from_utf8(bytes).map_err(|e| LoadError::File {
-                file: path.to_path_buf(),
-                message: format!("not valid UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
-            })?;
-            let value = parse_json(&text, path)?;
+            let value = match bytes {
+                Some(bytes) => file::json_bytes(bytes, path)?,
+                None => file::json_file(path, limits)?,
+            };
             if is_three_js_object(&value) {
                 return threejs_from_value(&value, path, options);
             }
@@ -136,11 +146,11 @@ pub fn parse_threejs(text: &str, file: &Path, options: &LoadOptions) -> Result<L
         .limits
         .check_input_bytes(text.len() as u64)
         .map_err(|message| LoadError::File { file: file.to_path_buf(), message })?;
-    let value = parse_json(text, file)?;
+    let value = file::json_text(text, file)?;
     threejs_from_value(&value, file, options)
 }
 
-fn threejs_from_value(value: &Value, file: &Path, options: &LoadOptions) -> Result<Loaded, LoadError> {
+fn threejs_from_value(value: &Json, file: &Path, options: &LoadOptions) -> Result<Loaded, LoadError> {
     let parsed = threejs::parse(value, options).map_err(|e| LoadError::Invalid {
         file: file.to_path_buf(),
         pointer: e.pointer,
@@ -160,11 +170,11 @@ pub fn parse_native(text: &str, file: &Path, limits: &Limits) -> Result<Scene, L
     limits
         .check_input_bytes(text.len() as u64)
         .map_err(|message| LoadError::File { file: file.to_path_buf(), message })?;
-    let value = parse_json(text, file)?;
+    let value = file::json_text(text, file)?;
     native_from_value(&value, file, limits)
 }
 
-fn native_from_value(value: &Value, file: &Path, limits: &Limits) -> Result<Scene, LoadError> {
+fn native_from_value(value: &Json, file: &Path, limits: &Limits) -> Result<Scene, LoadError> {
     native::parse(value, file, limits).map_err(|e| LoadError::Invalid {
         file: file.to_path_buf(),
         pointer: e.pointer,
@@ -172,15 +182,9 @@ fn native_from_value(value: &Value, file: &Path, limits: &Limits) -> Result<Scen
     })
 }
 
-fn parse_json(text: &str, file: &Path) -> Result<Value, LoadError> {
-    // A UTF-8 byte-order mark is not JSON, but editors write one; columns count from after it.
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    serde_json::from_str(text).map_err(|e| LoadError::syntax(file, text, &e))
-}
-
 /// three.js's `Object3D.toJSON()` output: `metadata.type == "Object"`.
-fn is_three_js_object(value: &Value) -> bool {
-    value.get("metadata").and_then(|m| m.get("type")).and_then(Value::as_str) == Some("Object")
+fn is_three_js_object(value: &Json) -> bool {
+    value.value().get("metadata").and_then(|m| m.get("type")).and_then(Value::as_str) == Some("Object")
 }
 
 fn extension(path: &Path) -> Option<String> {
@@ -197,17 +201,4 @@ fn sniff(bytes: &[u8]) -> Option<Format> {
         Some(b'{') => Some(Format::Json),
         _ => None,
     }
-}
-
-/// Reads a whole file, refusing it (before and while reading) when it passes the input limit.
-fn read_limited(path: &Path, limits: &Limits) -> Result<Vec<u8>, LoadError> {
-    let io_err = |source| LoadError::Io { file: path.to_path_buf(), source };
-    let too_large = |message| LoadError::File { file: path.to_path_buf(), message };
-    let file = std::fs::File::open(path).map_err(io_err)?;
-    let len = file.metadata().map_err(io_err)?.len();
-    limits.check_input_bytes(len).map_err(too_large)?;
-    let mut bytes = Vec::with_capacity(len as usize);
-    file.take(limits.max_input_bytes.saturating_add(1)).read_to_end(&mut bytes).map_err(io_err)?;
-    limits.check_input_bytes(bytes.len() as u64).map_err(too_large)?;
-    Ok(bytes)
 }

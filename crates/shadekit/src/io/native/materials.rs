@@ -9,6 +9,7 @@
 //! [`Scene::materials`]: crate::scene::Scene::materials
 
 use crate::color::Rgb;
+use crate::io::json::Value;
 use crate::io::json_reader::{escape_token, type_name as json_type, At, Res};
 use crate::scene::{Material, MaterialKind, Shading, Side};
 use std::collections::HashMap;
@@ -129,10 +130,10 @@ pub(super) struct Materials {
 pub(super) fn parse_material_map(at: &At) -> Res<Materials> {
     let o = at.object()?;
     let mut mats = Materials::default();
-    for (name, value) in o.map {
-        let field = At { value, pointer: format!("{}/{}", o.pointer, escape_token(name)) };
-        let material = parse_material(&field, Some(name.clone()))?;
-        mats.by_name.insert(name.clone(), mats.list.len());
+    for (name, value) in o.map.iter() {
+        let field = At { value: value.value(), pointer: format!("{}/{}", o.pointer, escape_token(name)) };
+        let material = parse_material(&field, Some(name.to_owned()))?;
+        mats.by_name.insert(name.to_owned(), mats.list.len());
         mats.list.push(material);
     }
     Ok(mats)
@@ -153,7 +154,7 @@ impl Materials {
     /// Resolves an object's `material` field: a name from the map, or an inline material.
     pub fn resolve(&mut self, at: &At) -> Res<usize> {
         match at.value {
-            serde_json::Value::String(name) => match self.by_name.get(name) {
+            Value::String(name) => match self.by_name.get(name) {
                 Some(&i) => Ok(i),
                 None => {
                     let mut known: Vec<&str> = self.by_name.keys().map(String::as_str).collect();
@@ -166,7 +167,7 @@ impl Materials {
                     Err(at.err(format!("no material named \"{name}\" in \"materials\" ({defined})")))
                 }
             },
-            serde_json::Value::Object(_) => {
+            Value::Object(_) => {
                 let material = parse_material(at, None)?;
                 self.list.push(material);
                 Ok(self.list.len() - 1)

@@ -1,4 +1,4 @@
-//! The native JSON scene format of DESIGN.md §4: a parsed `serde_json::Value` → [`Scene`].
+//! The native JSON scene format of DESIGN.md §4: a parsed JSON tree (`io/json`) → [`Scene`].
 //!
 //! Split by topic, on top of the strict, pointer-tracking accessor layer of
 //! `io/json_reader.rs` (shared with the three.js loader): `scene` reads the
@@ -20,10 +20,10 @@ mod materials;
 mod objects;
 mod scene;
 
+use crate::io::json::Json;
 use crate::io::json_reader::{At, Res};
 use crate::io::Limits;
 use crate::scene::Scene;
-use serde_json::Value;
 use std::path::Path;
 
 /// State shared by the parts of one load.
@@ -39,7 +39,7 @@ pub(crate) struct Ctx<'a> {
 }
 
 /// Reads a whole native scene from its parsed JSON.
-pub(crate) fn parse(value: &Value, file: &Path, limits: &Limits) -> Res<Scene> {
+pub(crate) fn parse(value: &Json, file: &Path, limits: &Limits) -> Res<Scene> {
     let mut ctx = Ctx { file, limits, vertices: 0, triangles: 0, nodes: 0 };
     scene::parse_scene(&At::root(value), &mut ctx)
 }

@@ -12,6 +12,7 @@ use super::geometry::parse_geometry;
 use super::materials::Materials;
 use super::{deg_to_rad, Ctx};
 use crate::geometry::Mesh;
+use crate::io::json::Value;
 use crate::io::json_reader::{At, Obj, Res};
 use crate::io::threejs::transform;
 use crate::scene::Node;
@@ -86,8 +87,8 @@ fn local_matrix(o: &Obj) -> Res<DMat4> {
         None => DVec3::ONE,
         Some(at) => {
             let s = match at.value {
-                serde_json::Value::Number(_) => DVec3::splat(at.f64()?),
-                serde_json::Value::Array(_) => at.vec3()?,
+                Value::Number(_) => DVec3::splat(at.f64()?),
+                Value::Array(_) => at.vec3()?,
                 other => {
                     return Err(at.err(format!(
                         "expected a number or an array of 3 numbers, found {}",

@@ -20,7 +20,7 @@
 
 use super::Warnings;
 use crate::geometry::{Group, Mesh};
-use crate::io::json_reader::{At, Obj, Res};
+use crate::io::json_reader::{map_numbers, At, Obj, Res};
 use crate::io::primitives::{self, AngleUnit, Totals};
 use crate::io::Limits;
 use glam::{Vec2, Vec3};
@@ -116,7 +116,7 @@ fn build(o: &Obj, at: &At, sink: &mut Sink) -> Res<(Mesh, bool, bool)> {
         return Err(type_at.err(format!("geometry type \"{kind}\" is not supported yet")));
     };
     for key in o.map.keys() {
-        if !keys.contains(&key.as_str()) && !ENTRY_KEYS.contains(&key.as_str()) {
+        if !keys.contains(&key) && !ENTRY_KEYS.contains(&key) {
             sink.warnings
                 .push(&o.get(key).unwrap_or_else(|| at.clone()), format!("unknown {kind} field \"{key}\" is ignored"));
         }
@@ -147,7 +147,7 @@ fn buffer_geometry(o: &Obj, at: &At, sink: &mut Sink) -> Res<(Mesh, bool, bool)>
                     return Err(flag.err("InstancedBufferGeometry is not supported"));
                 }
             }
-        } else if key != "data" && !ENTRY_KEYS.contains(&key.as_str()) {
+        } else if key != "data" && !ENTRY_KEYS.contains(&key) {
             sink.warnings.push(
                 &o.get(key).unwrap_or_else(|| at.clone()),
                 format!("unknown BufferGeometry field \"{key}\" is ignored"),
@@ -160,11 +160,11 @@ fn buffer_geometry(o: &Obj, at: &At, sink: &mut Sink) -> Res<(Mesh, bool, bool)>
             return Err(at.err(format!("interleaved buffers (\"{key}\") are not supported yet")));
         }
     }
-    for (key, _) in data.map {
+    for key in data.map.keys() {
         if key == "drawRange" {
             let at = data.get(key).unwrap_or_else(|| at.clone());
             sink.warnings.push(&at, "drawRange is ignored (three.js's BufferGeometryLoader does not read it either)");
-        } else if !DATA_KEYS.contains(&key.as_str()) {
+        } else if !DATA_KEYS.contains(&key) {
             let at = data.get(key).unwrap_or_else(|| at.clone());
             sink.warnings.push(&at, format!("unknown BufferGeometry data field \"{key}\" is ignored"));
         }
@@ -271,7 +271,7 @@ fn buffer_geometry(o: &Obj, at: &At, sink: &mut Sink) -> Res<(Mesh, bool, bool)>
     let morph = match data.get("morphAttributes") {
         Some(at) => {
             let m = at.object()?;
-            let any = m.map.values().any(|v| v.as_array().is_some_and(|a| !a.is_empty()));
+            let any = m.map.values().any(|v| v.value().as_array().is_some_and(|a| !a.is_empty()));
             if any {
                 sink.warnings.push(&at, "morph targets are ignored (the base shape is drawn)");
             }
@@ -376,20 +376,20 @@ impl ArrayType {
         })
     }
 
-    /// One element as the typed array stores it (a JavaScript number), or why it does not fit.
-    fn element(self, at: &At) -> Res<f64> {
-        let v = at.f64()?;
+    /// One finite element as the typed array stores it (a JavaScript number), or why it does
+    /// not fit.
+    fn element(self, v: f64) -> Result<f64, String> {
         match self.int_range() {
             Some((lo, hi, _)) => {
                 if v.fract() != 0.0 || v < lo || v > hi {
-                    return Err(at.err(format!("{v} does not fit a {} (whole numbers from {lo} to {hi})", self.name())));
+                    return Err(format!("{v} does not fit a {} (whole numbers from {lo} to {hi})", self.name()));
                 }
                 Ok(v)
             }
             None if self == ArrayType::F32 => {
                 let f = v as f32;
                 if !f.is_finite() {
-                    return Err(at.err(format!("{v} is too large for a Float32Array")));
+                    return Err(format!("{v} is too large for a Float32Array"));
                 }
                 Ok(f as f64)
             }
@@ -460,18 +460,15 @@ impl<'a> AttributeHead<'a> {
                 "Float64Array attributes are rounded to 32-bit floats (three.js's WebGLRenderer refuses to draw them)",
             );
         }
-        let items = self.array_at.array()?;
         let norm = if self.normalized { self.ty.int_range() } else { None };
-        let mut out = Vec::with_capacity(items.len());
-        for (i, v) in items.iter().enumerate() {
-            let x = self.ty.element(&self.array_at.index(i, v))?;
-            out.push(match norm {
+        map_numbers(&self.array_at, |v| {
+            let x = self.ty.element(v)?;
+            Ok(match norm {
                 Some((_, max, true)) => (x / max).max(-1.0) as f32,
                 Some((_, max, false)) => (x / max) as f32,
                 None => x as f32,
-            });
-        }
-        Ok(out)
+            })
+        })
     }
 }
 
@@ -498,12 +495,7 @@ impl IndexHead {
 
     fn values(&self, at: &At) -> Res<Vec<u32>> {
         let array = at.object()?.req("array")?;
-        let items = array.array()?;
-        let mut out = Vec::with_capacity(items.len());
-        for (i, v) in items.iter().enumerate() {
-            out.push(self.ty.element(&array.index(i, v))? as u32);
-        }
-        Ok(out)
+        map_numbers(&array, |v| self.ty.element(v).map(|x| x as u32))
     }
 }
 

@@ -16,6 +16,7 @@
 //! [`Scene::materials`]: crate::scene::Scene::materials
 
 use super::{hex_color, Warnings};
+use crate::io::json::Value;
 use crate::io::json_reader::{escape_token, At, Invalid, Obj, Res};
 use crate::scene::{Material, MaterialKind, Shading, Side};
 use std::collections::HashMap;
@@ -275,9 +276,10 @@ fn read_material(o: &Obj, warnings: &mut Vec<Invalid>) -> Res<(Material, Extra)>
     let mut depth_write = true;
     let mut polygon_offset = false;
     let mut dithering = false;
-    for (key, value) in o.map {
+    for (key, value) in o.map.iter() {
+        let value = value.value();
         let at = At { value, pointer: format!("{}/{}", o.pointer, escape_token(key)) };
-        match key.as_str() {
+        match key {
             "visible" => {}
             "color" => m.color = hex_color(&at)?,
             "emissive" if lit => m.emissive = hex_color(&at)?,
@@ -297,7 +299,7 @@ fn read_material(o: &Obj, warnings: &mut Vec<Invalid>) -> Res<(Material, Extra)>
             }
             "vertexColors" => {
                 m.vertex_colors = match value {
-                    serde_json::Value::Number(_) => at.f64()? > 0.0,
+                    Value::Number(_) => at.f64()? > 0.0,
                     _ => at.bool()?,
                 }
             }

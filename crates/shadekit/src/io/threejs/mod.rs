@@ -80,6 +80,7 @@ pub(crate) mod transform;
 mod tree;
 
 use crate::color::{from_hex_u32, Rgb};
+use crate::io::json::{Json, Value};
 use crate::io::json_reader::{At, Invalid, Res};
 use crate::io::primitives::Totals;
 use crate::io::{CameraInfo, LoadOptions};
@@ -87,7 +88,6 @@ use crate::scene::{Camera, DrawOrder, LightingModel, Scene, ToneMapping};
 use geometry::Geometries;
 use materials::Materials;
 use objects::Builder;
-use serde_json::Value;
 
 /// Warnings of one load, each at a JSON pointer.
 #[derive(Default)]
@@ -137,12 +137,12 @@ const TOP_KEYS: &[&str] = &[
 /// The output image width for three.js scenes (DESIGN.md §4); the height follows the camera.
 pub(crate) const WIDTH: u32 = 800;
 
-pub(crate) fn parse(value: &Value, options: &LoadOptions) -> Res<Parsed> {
+pub(crate) fn parse(value: &Json, options: &LoadOptions) -> Res<Parsed> {
     let root = At::root(value);
     let top = root.object()?;
     let mut warnings = Warnings::default();
     for key in top.map.keys() {
-        if !TOP_KEYS.contains(&key.as_str()) {
+        if !TOP_KEYS.contains(&key) {
             let at = top.get(key).unwrap_or_else(|| root.clone());
             warnings.push(&at, format!("unknown top-level field \"{key}\" is ignored"));
         }

@@ -116,7 +116,7 @@ impl Builder<'_, '_, '_> {
         let mut node = Node { name: n.name.map(str::to_owned), matrix: n.local, ..Default::default() };
         if let Some(extra) = type_keys(n.kind) {
             for key in n.obj.map.keys() {
-                if !NODE_KEYS.contains(&key.as_str()) && !extra.contains(&key.as_str()) {
+                if !NODE_KEYS.contains(&key) && !extra.contains(&key) {
                     let at = n.obj.get(key).unwrap_or_else(|| n.at.clone());
                     self.warnings.push(&at, format!("unknown {} field \"{key}\" is ignored", n.kind));
                 }
@@ -187,7 +187,7 @@ impl Builder<'_, '_, '_> {
         let gi = self.geometries.lookup(&geometry_at)?;
         let (material, group_materials) = match o.get("material") {
             None => (self.materials.add_default(), Vec::new()),
-            Some(at) if at.value.is_array() => {
+            Some(at) if at.value.as_array().is_some() => {
                 let list = at.items()?.iter().map(|m| self.materials.lookup(m)).collect::<Res<Vec<_>>>()?;
                 let Some(&first) = list.first() else {
                     // An empty material array draws nothing in three.js.
