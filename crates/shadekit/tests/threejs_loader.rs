@@ -733,6 +733,31 @@ fn buffer_geometry_details() {
 }
 
 #[test]
+fn float_attributes_round_twice_like_javascript() {
+    // Just above the midpoint 1 + 2⁻²⁴ of two f32s: JavaScript parses the decimal to that f64
+    // midpoint, which a Float32Array rounds to even (1.0). One rounding, decimal to f32, would
+    // give 1 + 2⁻²³. The index stays exact above 2²⁴ too (checked against the vertex count).
+    let text = |ty: &str| {
+        let mut d = set(
+            "/geometries/1/data/attributes/position",
+            json!({ "itemSize": 3, "type": ty, "array": [0, 0, 0, "HALF", 0, 0, 0, 0.1, 0] }),
+        );
+        d["geometries"][1]["data"]["index"] = json!({ "type": "Uint32Array", "array": [0, 1, 16777217] });
+        d.to_string().replace("\"HALF\"", "1.0000000596046448")
+    };
+    for ty in ["Float32Array", "Float64Array"] {
+        let e = parse_threejs(&text(ty), file(), &LoadOptions::default()).unwrap_err();
+        assert_eq!(e.pointer(), Some("/geometries/1/data/index/array/2"), "{e}");
+        assert!(e.to_string().contains("index 16777217 is out of range"), "{e}");
+        let fixed = text(ty).replace("16777217", "2");
+        let loaded = parse_threejs(&fixed, file(), &LoadOptions::default()).unwrap();
+        let mesh = &loaded.scene.geometries[1];
+        assert_eq!(mesh.positions[1].x, 1.0, "{ty}");
+        assert_eq!(mesh.positions[2].y, 0.1f64 as f32, "{ty}");
+    }
+}
+
+#[test]
 fn layers_hide_meshes_and_lights_from_the_camera() {
     let d = edit("/object/children", |c| {
         let c = c.as_array_mut().unwrap();

@@ -8,7 +8,8 @@
 //! error with its line and column. For the last two the file is read again whole, which only a
 //! failed load pays for.
 
-use super::json::{parse, Json};
+use super::json::parse::{self, F32Rule};
+use super::json::Json;
 use super::{Limits, LoadError};
 use std::fs::File;
 use std::io::{BufReader, Read};
@@ -19,8 +20,8 @@ const BOM: &[u8] = b"\xEF\xBB\xBF";
 /// The parse buffer: large enough that reads are few, small beside any tree.
 const BUFFER_BYTES: usize = 1 << 16;
 
-/// Parses the JSON file at `path`, streaming it.
-pub(super) fn json_file(path: &Path, limits: &Limits) -> Result<Json, LoadError> {
+/// Parses the JSON file at `path`, streaming it; `rule` picks the arrays to store as f32.
+pub(super) fn json_file(path: &Path, limits: &Limits, rule: F32Rule) -> Result<Json, LoadError> {
     let io_err = |source| LoadError::Io { file: path.to_path_buf(), source };
     let (mut file, _) = open_limited(path, limits)?;
     let mut head = [0u8; 3];
@@ -28,7 +29,7 @@ pub(super) fn json_file(path: &Path, limits: &Limits) -> Result<Json, LoadError>
     let head = if head[..got] == *BOM { &[][..] } else { &head[..got] };
     // One byte past the limit tells a file that grew after its size was checked.
     let mut capped = head.chain(file).take(limits.max_input_bytes.saturating_add(1));
-    let parsed = parse::from_reader(BufReader::with_capacity(BUFFER_BYTES, &mut capped));
+    let parsed = parse::from_reader(BufReader::with_capacity(BUFFER_BYTES, &mut capped), rule);
     let passed_limit = capped.limit() == 0;
     match parsed {
         Err(e) if e.is_io() => Err(io_err(e.into())),
@@ -39,20 +40,20 @@ pub(super) fn json_file(path: &Path, limits: &Limits) -> Result<Json, LoadError>
 }
 
 /// Parses a JSON document from its text; `file` names it in errors.
-pub(super) fn json_text(text: &str, file: &Path) -> Result<Json, LoadError> {
+pub(super) fn json_text(text: &str, file: &Path, rule: F32Rule) -> Result<Json, LoadError> {
     // A UTF-8 byte-order mark is not JSON, but editors write one; columns count from after it.
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    parse::from_str(text).map_err(|e| LoadError::syntax(file, text, &e))
+    parse::from_str(text, rule).map_err(|e| LoadError::syntax(file, text, &e))
 }
 
 /// Parses a JSON document from the bytes of a whole file.
-pub(super) fn json_bytes(bytes: Vec<u8>, file: &Path) -> Result<Json, LoadError> {
-    json_text(&utf8(bytes, file)?, file)
+pub(super) fn json_bytes(bytes: Vec<u8>, file: &Path, rule: F32Rule) -> Result<Json, LoadError> {
+    json_text(&utf8(bytes, file)?, file, rule)
 }
 
 /// The error of a failed streaming parse, as the whole text explains it.
 fn failure(path: &Path, limits: &Limits) -> LoadError {
-    let result = read_limited(path, limits).and_then(|bytes| json_bytes(bytes, path));
+    let result = read_limited(path, limits).and_then(|bytes| json_bytes(bytes, path, parse::EXACT));
     match result {
         Err(e) => e,
         // The file changed under us and now parses: say so rather than load one we did not read.

@@ -375,10 +375,10 @@ pub(crate) fn orthographic_extents(o: &Obj) -> Res<(f64, f64, f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::json::parse::from_str;
+    use crate::io::json::parse::{from_str, EXACT};
 
     fn j(text: &str) -> Json {
-        from_str(text).unwrap()
+        from_str(text, EXACT).unwrap()
     }
 
     fn at(v: &Json) -> At<'_> {

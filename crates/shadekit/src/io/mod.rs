@@ -27,6 +27,7 @@ pub use error::LoadError;
 pub use limits::Limits;
 
 use crate::scene::Scene;
+use json::parse::Earlier;
 use json::{Json, Value};
 use std::path::Path;
 
@@ -116,8 +117,8 @@ pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Loaded, LoadError
         Format::Obj => Err(unsupported("OBJ files")),
         Format::Json => {
             let value = match bytes {
-                Some(bytes) => file::json_bytes(bytes, path)?,
-                None => file::json_file(path, limits)?,
+                Some(bytes) => file::json_bytes(bytes, path, f32_array)?,
+                None => file::json_file(path, limits, f32_array)?,
             };
             if is_three_js_object(&value) {
                 return threejs_from_value(&value, path, options);
@@ -146,7 +147,7 @@ pub fn parse_threejs(text: &str, file: &Path, options: &LoadOptions) -> Result<L
         .limits
         .check_input_bytes(text.len() as u64)
         .map_err(|message| LoadError::File { file: file.to_path_buf(), message })?;
-    let value = file::json_text(text, file)?;
+    let value = file::json_text(text, file, f32_array)?;
     threejs_from_value(&value, file, options)
 }
 
@@ -170,7 +171,7 @@ pub fn parse_native(text: &str, file: &Path, limits: &Limits) -> Result<Scene, L
     limits
         .check_input_bytes(text.len() as u64)
         .map_err(|message| LoadError::File { file: file.to_path_buf(), message })?;
-    let value = file::json_text(text, file)?;
+    let value = file::json_text(text, file, f32_array)?;
     native_from_value(&value, file, limits)
 }
 
@@ -180,6 +181,12 @@ fn native_from_value(value: &Json, file: &Path, limits: &Limits) -> Result<Scene
         pointer: e.pointer,
         message: e.message,
     })
+}
+
+/// The arrays either JSON loader reads only as f32, which the tree may store as f32 (the format
+/// is known only once the file is parsed; neither loader reads the other's such arrays at all).
+fn f32_array(earlier: &Earlier, key: &str) -> bool {
+    threejs::geometry::f32_array(earlier, key) || native::geometry::f32_array(earlier, key)
 }
 
 /// three.js's `Object3D.toJSON()` output: `metadata.type == "Object"`.

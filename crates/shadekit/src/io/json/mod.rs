@@ -6,7 +6,8 @@
 //! vertex data to hold; here an array whose elements are all numbers is one [`Numbers`], a flat
 //! buffer of 4 or 8 bytes a number. Nothing is lost: every number reads back exactly as serde_json
 //! parsed it, integer or float, so the strict reader (`io/json_reader.rs`) answers as it did over
-//! `serde_json::Value`. Objects keep their keys in file order and refuse a duplicate key. The
+//! `serde_json::Value`; only arrays that the parser's caller reads solely as f32 may be stored as
+//! f32 (`parse::F32Rule`), which that reader cannot tell apart. Objects keep their keys in file order and refuse a duplicate key. The
 //! views hide how an array is stored: a number of a [`Numbers`] and a [`Json::Number`] read alike.
 
 mod numbers;
@@ -208,11 +209,11 @@ impl<'a> Array<'a> {
 
 #[cfg(test)]
 mod tests {
-    use super::parse::from_str;
+    use super::parse::{from_str, EXACT};
     use super::*;
 
     fn parse(text: &str) -> Json {
-        from_str(text).unwrap_or_else(|e| panic!("{text}: {e}"))
+        from_str(text, EXACT).unwrap_or_else(|e| panic!("{text}: {e}"))
     }
 
     #[test]

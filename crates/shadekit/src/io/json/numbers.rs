@@ -6,6 +6,11 @@
 //! float (`2` or `2.0`), which serde_json tells apart and mesh indices care about. So each
 //! element reads back as the [`Number`] serde_json parsed. An integer beyond ±2⁵³ has no exact
 //! f64, so [`Numbers::push`] hands it back and the caller keeps that array as ordinary nodes.
+//!
+//! The one exception is [`Numbers::narrowing`], for an array that its reader only ever reads as
+//! f32: there each value is stored as `value as f32` (parsed decimal → f64 → f32, the two roundings
+//! of JavaScript storing into a Float32Array), which that reader cannot tell from the f64, unless
+//! it overflows f32 (kept exact, so the reader's "too large" error quotes it).
 
 use super::Number;
 
@@ -22,6 +27,8 @@ enum Values {
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Numbers {
     values: Values,
+    /// Values are rounded to f32 (see [`Numbers::narrowing`]).
+    narrow: bool,
     /// Bit `i % 64` of word `i / 64` is set when element `i` was written as a float; words past
     /// the end of the vector are all integers.
     floats: Vec<u64>,
@@ -29,13 +36,19 @@ pub(crate) struct Numbers {
 
 impl Default for Numbers {
     fn default() -> Self {
-        Numbers { values: Values::F32(Vec::new()), floats: Vec::new() }
+        Numbers { values: Values::F32(Vec::new()), narrow: false, floats: Vec::new() }
     }
 }
 
 impl Numbers {
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// An array whose reader reads each element only as f32: values are stored rounded to f32
+    /// (each reads back as the f64 of that f32), except those too large for an f32.
+    pub fn narrowing() -> Self {
+        Numbers { narrow: true, ..Self::default() }
     }
 
     pub fn len(&self) -> usize {
@@ -57,13 +70,14 @@ impl Numbers {
         let narrow = x as f32;
         match &mut self.values {
             // `==` also keeps the sign of zero: -0.0 narrows to -0.0.
-            Values::F32(v) if f64::from(narrow) == x => v.push(narrow),
+            Values::F32(v) if f64::from(narrow) == x || (self.narrow && narrow.is_finite()) => v.push(narrow),
             Values::F32(v) => {
                 let mut wide = Vec::with_capacity(v.capacity().max(index + 1));
                 wide.extend(v.iter().map(|&f| f64::from(f)));
                 wide.push(x);
                 self.values = Values::F64(wide);
             }
+            Values::F64(v) if self.narrow && narrow.is_finite() => v.push(f64::from(narrow)),
             Values::F64(v) => v.push(x),
         }
         if float {
@@ -165,5 +179,22 @@ mod tests {
         assert_eq!(n.push(Number::NegInt(i64::MIN)), Err(Number::NegInt(i64::MIN)));
         assert_eq!(n.iter().collect::<Vec<_>>(), [Number::PosInt(1 << 53), Number::NegInt(-(1 << 53))]);
         assert_eq!(n.len(), 2);
+    }
+
+    #[test]
+    fn narrowing_rounds_to_f32_as_a_float32array_stores() {
+        let mut n = Numbers::narrowing();
+        for x in [Number::Float(1.301895), Number::PosInt(16_777_217), Number::Float(0.1)] {
+            n.push(x).unwrap();
+        }
+        assert_eq!(n.value_bytes(), 12);
+        let expect = [Number::Float(1.301895f32 as f64), Number::PosInt(16_777_216), Number::Float(0.1f32 as f64)];
+        assert_eq!(n.iter().collect::<Vec<_>>(), expect);
+        // Too large for an f32: kept exact (the array widens), and later values still round.
+        n.push(Number::Float(1e39)).unwrap();
+        n.push(Number::Float(0.2)).unwrap();
+        assert_eq!(n.get(3), Some(Number::Float(1e39)));
+        assert_eq!(n.get(4), Some(Number::Float(0.2f32 as f64)));
+        assert_eq!(n.get(2), Some(Number::Float(0.1f32 as f64)));
     }
 }

@@ -13,6 +13,7 @@
 
 use super::Ctx;
 use crate::geometry::{compute_vertex_normals, Mesh};
+use crate::io::json::parse::Earlier;
 use crate::io::json_reader::{flat_f32, flat_u32, At, Obj, Res};
 use crate::io::paths::resolve_in_scene_folder;
 use crate::io::primitives::{self, AngleUnit, Totals};
@@ -71,6 +72,13 @@ fn model_file(o: &Obj, ctx: &Ctx) -> crate::io::json_reader::Invalid {
         Err(e) => e,
         Ok(()) => o.err("model files are not supported yet"),
     }
+}
+
+/// Whether an object's `key` after `earlier` is a vertex attribute of a `BufferGeometry`, which
+/// [`buffer_geometry`] reads only as f32 ([`flat_f32`]), so the parser may store it so. A rule for
+/// `io/json/parse.rs`.
+pub(crate) fn f32_array(earlier: &Earlier, key: &str) -> bool {
+    matches!(key, "positions" | "normals" | "uvs" | "colors") && earlier.str("type") == Some("BufferGeometry")
 }
 
 const BUFFER_KEYS: &[&str] = &["type", "positions", "normals", "uvs", "colors", "indices", "computeNormals"];

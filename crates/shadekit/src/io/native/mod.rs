@@ -15,7 +15,7 @@
 //! its own target; a zero scale component; a zero normal given in a file; segment counts of 0
 //! where three.js would divide by zero; `computeNormals` together with given `normals`.
 
-mod geometry;
+pub(crate) mod geometry;
 mod materials;
 mod objects;
 mod scene;

@@ -20,6 +20,7 @@
 
 use super::Warnings;
 use crate::geometry::{Group, Mesh};
+use crate::io::json::parse::Earlier;
 use crate::io::json_reader::{map_numbers, At, Obj, Res};
 use crate::io::primitives::{self, AngleUnit, Totals};
 use crate::io::Limits;
@@ -396,6 +397,13 @@ impl ArrayType {
             None => Ok(v),
         }
     }
+}
+
+/// Whether an object's `key` after `earlier` is the `array` of a float attribute, which
+/// [`AttributeHead::values`] reads only as f32 (every element rounded to f32, as WebGL gets it),
+/// so the parser may store it so. A rule for `io/json/parse.rs`.
+pub(crate) fn f32_array(earlier: &Earlier, key: &str) -> bool {
+    key == "array" && matches!(earlier.str("type"), Some("Float32Array" | "Float64Array"))
 }
 
 /// An attribute's description, read before its values are converted.

@@ -73,7 +73,7 @@
 //! [`LightingModel::ThreeJs`]: crate::scene::LightingModel::ThreeJs
 //! [`DrawOrder::ThreeJs`]: crate::scene::DrawOrder::ThreeJs
 
-mod geometry;
+pub(crate) mod geometry;
 mod materials;
 mod objects;
 pub(crate) mod transform;
