@@ -5,14 +5,20 @@
 //! a number, so a number never costs a tree node unless it shares an array with something else.
 //! The caller's [`F32Rule`] names the arrays that it reads only as f32, from the key and the
 //! object's earlier fields (a three.js attribute's `array` after its `"type": "Float32Array"`);
-//! those are stored rounded to f32 ([`Numbers::narrowing`]). Each value knows its place as a chain of keys and indices up to the root, spelled out as a
-//! JSON pointer only when an object repeats a key (an error here: a second value for a key is
-//! almost always a mistake, and readers disagree on which one wins).
+//! those are stored rounded to f32 ([`Numbers::narrowing`]). Each value knows its place as a
+//! chain of keys and indices up to the root, spelled out as a JSON pointer only when an object
+//! repeats a key: an error here, raised as the repeat is read (a second value for a key is almost
+//! always a mistake, and readers disagree on which one wins), so a rule sees each key of an
+//! object at most once.
 
 use super::{Json, Number, Numbers, Object};
 use crate::io::json_reader::escape_token;
 use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
+use std::collections::HashSet;
 use std::fmt;
+
+/// Objects up to this many keys look for a repeated key by scanning; larger ones hash.
+const SCANNED_KEYS: usize = 16;
 
 /// Whether the value of `key`, the next field of an object after `earlier`, is an array that its
 /// reader reads only as f32 (so may be stored rounded to f32).
@@ -76,6 +82,12 @@ struct Seed<'p> {
 impl Seed<'_> {
     fn root(rule: F32Rule) -> Self {
         Seed { place: Place::Root, rule, narrow: false }
+    }
+
+    /// The error for `key` repeated in this object.
+    fn duplicate<E: de::Error>(&self, key: &str) -> E {
+        let pointer = Place::Key(&self.place, key).pointer();
+        E::custom(format!("duplicate key \"{key}\" (at {pointer})"))
     }
 }
 
@@ -157,16 +169,26 @@ impl<'de> Visitor<'de> for Seed<'_> {
     }
 
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Json, A::Error> {
-        let mut entries = Vec::new();
+        let mut entries: Vec<(String, Json)> = Vec::new();
+        // The keys so far, once there are more than `SCANNED_KEYS`.
+        let mut seen = HashSet::new();
         while let Some(key) = map.next_key::<String>()? {
+            let repeat = if entries.len() < SCANNED_KEYS {
+                entries.iter().any(|(k, _)| *k == key)
+            } else {
+                if seen.is_empty() {
+                    seen.extend(entries.iter().map(|(k, _)| k.clone()));
+                }
+                !seen.insert(key.clone())
+            };
+            if repeat {
+                return Err(self.duplicate(&key));
+            }
             let narrow = (self.rule)(&Earlier(&entries), &key);
             let value = map.next_value_seed(Seed { place: Place::Key(&self.place, &key), rule: self.rule, narrow })?;
             entries.push((key, value));
         }
-        Object::new(entries).map(Json::Object).map_err(|key| {
-            let pointer = Place::Key(&self.place, &key).pointer();
-            de::Error::custom(format!("duplicate key \"{key}\" (at {pointer})"))
-        })
+        Object::new(entries).map(Json::Object).map_err(|key| self.duplicate(&key))
     }
 }
 
@@ -201,11 +223,18 @@ mod tests {
     #[test]
     fn a_repeated_key_is_an_error_with_its_pointer() {
         let e = from_str_exact(r#"{"a": [0, {"b~/": 1, "c": 2, "b~/": 3}]}"#).unwrap_err();
-        assert_eq!(e.to_string(), "duplicate key \"b~/\" (at /a/1/b~0~1) at line 1 column 38");
+        // Column 34 ends the repeated key.
+        assert_eq!(e.to_string(), "duplicate key \"b~/\" (at /a/1/b~0~1) at line 1 column 34");
         let e = from_reader_exact(r#"{"type": 1, "type": 2}"#.as_bytes()).unwrap_err();
         assert!(e.to_string().starts_with("duplicate key \"type\" (at /type)"), "{e}");
         // The same key in different objects is fine.
         assert!(from_str_exact(r#"{"a": {"k": 1}, "b": {"k": 2}}"#).is_ok());
+        // Past the scanned keys too, and the error comes as the repeat is read.
+        let keys: Vec<String> = (0..40).map(|i| format!("\"k{i}\": {i}")).collect();
+        let text = format!("{{{}, \"k7\": 0, \"k8\": [", keys.join(", "));
+        let e = from_str_exact(&text).unwrap_err();
+        assert!(e.to_string().starts_with("duplicate key \"k7\" (at /k7) at line 1 column "), "{e}");
+        assert!(from_str_exact(&format!("{{{}}}", keys.join(", "))).is_ok());
     }
 
     #[test]
