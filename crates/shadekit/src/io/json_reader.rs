@@ -2,13 +2,14 @@
 //!
 //! The scene file is parsed into a tree first (so syntax errors keep their line and column),
 //! then walked with [`At`] (a value plus its RFC 6901 JSON pointer) and [`Obj`] (an object plus
-//! its pointer). The elements of an array are read in a loop without a pointer each; the
-//! pointer of an element is built only for its error. Every accessor checks the JSON type ("expected a number, found a string"), that
+//! its pointer). Every accessor checks the JSON type ("expected a number, found a string"), that
 //! numbers are finite (also after narrowing to f32), and the value's range; [`Obj::only`] checks an
 //! object against the keys its kind allows, so a typo is an error that names the key instead of
 //! a silently ignored field (the native loader's policy; the three.js loader warns about unknown
-//! keys instead, as three.js ignores them). Errors are [`Invalid`] (pointer + message); the
-//! caller attaches the file name. Shared by both JSON loaders. Nothing here panics on any input.
+//! keys instead, as three.js ignores them). Long arrays are read in a loop ([`map_numbers`])
+//! that builds an element's pointer only for its error. Errors are [`Invalid`] (pointer +
+//! message); the caller attaches the file name. Shared by both JSON loaders. Nothing here panics
+//! on any input.
 
 use crate::color::{parse_hex, Rgb};
 use crate::io::json::{Array, Json, Object, Value};

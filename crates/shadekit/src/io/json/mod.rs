@@ -2,13 +2,14 @@
 //! through the borrowed views [`Value`] and [`Array`].
 //!
 //! Scene files are mostly long arrays of numbers (vertex positions, normals, indices). A general
-//! tree spends a node of 32 bytes or more on each of them, so a 50 MB file took ten times its
-//! vertex data to hold; here an array whose elements are all numbers is one [`Numbers`], a flat
-//! buffer of 4 or 8 bytes a number. Nothing is lost: every number reads back exactly as serde_json
-//! parsed it, integer or float, so the strict reader (`io/json_reader.rs`) answers as it did over
-//! `serde_json::Value`; only arrays that the parser's caller reads solely as f32 may be stored as
-//! f32 (`parse::F32Rule`), which that reader cannot tell apart. Objects keep their keys in file order and refuse a duplicate key. The
-//! views hide how an array is stored: a number of a [`Numbers`] and a [`Json::Number`] read alike.
+//! tree spends a node of 32 bytes or more on each of them (with `serde_json::Value`, loading the
+//! 49 MB bunny-940k scene peaked at 22 times its vertex data); here an array whose elements are
+//! all numbers is one [`Numbers`], a flat buffer of 4 or 8 bytes a number. Nothing is lost: every
+//! number reads back exactly as serde_json parsed it, integer or float, so the strict reader
+//! (`io/json_reader.rs`) answers as it did over `serde_json::Value`; only arrays that the
+//! parser's caller reads solely as f32 may be stored as f32 (`parse::F32Rule`), which that reader
+//! cannot tell apart. Objects keep their keys in file order and refuse a repeated key. The views
+//! hide how an array is stored: a number of a [`Numbers`] and a [`Json::Number`] read alike.
 
 mod numbers;
 pub(crate) mod parse;

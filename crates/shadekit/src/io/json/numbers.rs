@@ -8,13 +8,13 @@
 //! f64, so [`Numbers::push`] hands it back and the caller keeps that array as ordinary nodes.
 //!
 //! The one exception is [`Numbers::narrowing`], for an array that its reader only ever reads as
-//! f32: there each value is stored as `value as f32` (parsed decimal → f64 → f32, the two roundings
-//! of JavaScript storing into a Float32Array), which that reader cannot tell from the f64, unless
-//! it overflows f32 (kept exact, so the reader's "too large" error quotes it).
+//! f32: there each value is stored as `value as f32` (parsed decimal → f64 → f32, the two
+//! roundings of JavaScript storing into a Float32Array), which that reader cannot tell from the
+//! f64, unless it overflows f32 (kept exact, so the reader's "too large" error quotes it).
 
 use super::Number;
 
-/// The largest magnitude of an integer that every f64 in range holds exactly.
+/// Every integer up to this magnitude (2⁵³) is exact as an f64.
 const MAX_EXACT_INTEGER: u64 = 1 << 53;
 
 #[derive(Clone, Debug, PartialEq)]
