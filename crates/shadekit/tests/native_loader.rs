@@ -427,6 +427,13 @@ fn invalid_json_reports_line_and_column() {
 }
 
 #[test]
+fn a_repeated_key_is_an_error_at_the_repeat() {
+    let e = err("{\n  \"model\": \"threejs\",\n  \"model\": \"textbook\"\n}");
+    assert_eq!(e.line_column(), Some((3, 9)), "{e}");
+    assert_eq!(e.to_string(), "scenes/test.json:3:9: duplicate key \"model\" (at /model)");
+}
+
+#[test]
 fn non_finite_numbers_are_clean_syntax_errors() {
     let e = err(r#"{ "toneMappingExposure": 1e999 }"#);
     let shown = e.to_string();
