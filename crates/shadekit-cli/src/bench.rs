@@ -2,8 +2,10 @@
 //!
 //! The scene is loaded and prepared once (reported as `prepare_ms`), then `warmup` frames and
 //! `frames` timed frames are rendered into memory — a frame is the whole pipeline up to the
-//! resolved 8-bit image, the equivalent of a GPU renderer's draw plus read-back. One JSON line
-//! on stdout: what `bench/run` reads, and what anyone can time from outside.
+//! resolved 8-bit image, the equivalent of a GPU renderer's draw plus read-back. Frames are
+//! rendered into one reused image ([`Renderer::render_into`]), as the GPU peers read back into
+//! one preallocated buffer. One JSON line on stdout: what `bench/run` reads, and what anyone
+//! can time from outside.
 
 use crate::args::BenchArgs;
 use crate::{load_scene, Failure};
@@ -24,16 +26,16 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         other => Failure::BadInput(format!("{}: {other}", args.input.display())),
     })?;
     let prepare_ms = ms(start.elapsed());
+    let mut frame = shadekit::image::Frame::default();
     for _ in 0..args.warmup {
-        std::hint::black_box(renderer.render());
+        renderer.render_into(std::hint::black_box(&mut frame));
     }
     let mut times = Vec::with_capacity(args.frames as usize);
-    let mut last = None;
     for _ in 0..args.frames {
         let t = Instant::now();
-        let frame = renderer.render();
+        renderer.render_into(&mut frame);
         times.push(ms(t.elapsed()));
-        last = Some(frame);
+        std::hint::black_box(&frame);
     }
     times.sort_by(f64::total_cmp);
     let n = times.len();
@@ -57,7 +59,7 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         "prepare_ms": round3(prepare_ms),
     });
     println!("{line}");
-    if let (Some(path), Some(frame)) = (&args.output, last) {
+    if let Some(path) = &args.output {
         frame.write_png(path).map_err(|e| Failure::Other(e.into()))?;
     }
     Ok(())

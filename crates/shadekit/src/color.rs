@@ -53,11 +53,15 @@ pub struct SrgbBytes {
     /// The byte at the start of each bucket of 2¹⁶ f32 bit patterns below 1.0. A bucket spans
     /// 1/128 of an octave, where the encoded value moves by less than one byte (at most 0.88
     /// of one, just below 1.0), so it holds at most one threshold and a lookup is one compare.
-    bucket_start: Vec<u8>,
+    /// (u32, not u8: SIMD gathers load 32-bit elements.)
+    bucket_start: Box<[u32; BUCKETS]>,
 }
 
 /// f32 bit patterns per bucket of [`SrgbBytes::bucket_start`].
 const BUCKET_SHIFT: u32 = 16;
+/// Buckets below 1.0.
+const BUCKETS: usize = (0x3F80_0000u32 >> BUCKET_SHIFT) as usize;
+const _: () = assert!(1f32.to_bits() == 0x3F80_0000);
 
 impl SrgbBytes {
     /// The shared table (computed on first use: ~8k `powf` calls).
@@ -83,10 +87,10 @@ impl SrgbBytes {
             }
             *t = f32::from_bits(lo);
         }
-        let buckets = (1f32.to_bits() >> BUCKET_SHIFT) as usize;
-        let bucket_start = (0..buckets)
-            .map(|k| thresholds.partition_point(|&t| t <= f32::from_bits((k as u32) << BUCKET_SHIFT)) as u8)
-            .collect();
+        let mut bucket_start = Box::new([0u32; BUCKETS]);
+        for (k, start) in bucket_start.iter_mut().enumerate() {
+            *start = thresholds.partition_point(|&t| t <= f32::from_bits((k as u32) << BUCKET_SHIFT)) as u32;
+        }
         SrgbBytes { thresholds, bucket_start }
     }
 
@@ -94,12 +98,11 @@ impl SrgbBytes {
     /// channels vectorises.
     #[inline(always)]
     pub fn byte(&self, c: f32) -> u8 {
-        let last = self.bucket_start.len() - 1;
         // Negative values, NaN and values ≥ 1 land past the last bucket; the selects below
         // give them their bytes.
-        let bucket = ((c.to_bits() >> BUCKET_SHIFT) as usize).min(last);
-        let start = self.bucket_start[bucket];
-        let b = start + (self.thresholds[start as usize] <= c) as u8;
+        let bucket = ((c.to_bits() >> BUCKET_SHIFT) as usize).min(BUCKETS - 1);
+        let start = self.bucket_start[bucket].min(255);
+        let b = (start + (self.thresholds[start as usize] <= c) as u32) as u8;
         // Zero, negative values and NaN encode to ≤ 0 (or are written black by the caller).
         let b = if c >= 1.0 { 255 } else { b };
         if c > 0.0 {
@@ -174,6 +177,7 @@ mod tests {
         // What makes the one-compare lookup exact.
         let table = SrgbBytes::get();
         for (k, &start) in table.bucket_start.iter().enumerate() {
+            let start = start as u8;
             let end = f32::from_bits(((k as u32 + 1) << BUCKET_SHIFT) - 1);
             let second = table.thresholds.get(start as usize + 1).copied().unwrap_or(f32::INFINITY);
             assert!(second > end, "bucket {k}");

@@ -77,7 +77,7 @@ pub struct RenderReport {
     pub non_finite_examples: Vec<(u32, u32)>,
 }
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Default, Clone, Debug, PartialEq)]
 pub struct Frame {
     pub width: u32,
     pub height: u32,

@@ -4,7 +4,7 @@
 
 use shadekit::image::Aov;
 use shadekit::io::{load, Limits};
-use shadekit::render::{render, RenderOptions};
+use shadekit::render::{render, RenderOptions, Renderer};
 use std::path::Path;
 
 #[test]
@@ -34,5 +34,26 @@ fn demo_is_byte_identical_on_one_and_many_threads() {
                 );
             }
         }
+    }
+}
+
+#[test]
+fn rendering_into_a_used_frame_gives_the_bytes_of_a_fresh_render() {
+    // A frame left by another scene, size and set of AOVs must not leak into the next one:
+    // AOVs and float layers are only written where a surface is.
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let demo = load(&repo.join("examples/scenes/demo.json"), &Limits::default()).unwrap();
+    let lights = load(&repo.join("examples/scenes/lights.json"), &Limits::default()).unwrap();
+    let all = RenderOptions { aovs: Aov::ALL.to_vec(), float_layers: true, ..Default::default() };
+    let mut frame = Renderer::new(&lights, all.clone()).unwrap().render();
+    for options in [
+        all.clone(),
+        RenderOptions { aovs: vec![Aov::Depth, Aov::Normal], ..Default::default() },
+        RenderOptions { size: Some([123, 45]), ..all.clone() },
+        RenderOptions::default(),
+    ] {
+        let renderer = Renderer::new(&demo, options).unwrap();
+        renderer.render_into(&mut frame);
+        assert!(frame == renderer.render(), "render_into differs from render");
     }
 }

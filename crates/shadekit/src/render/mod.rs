@@ -81,6 +81,8 @@ struct TileScratch {
     batch: Box<pixel::LitBatch>,
     /// Per position in the tile's list, the index of its set-up, or [`NO_SLOT`].
     slot_of: Vec<u32>,
+    /// The batch's encoded colours.
+    bytes: Box<resolve::LaneBytes>,
 }
 
 const NO_SLOT: u32 = u32::MAX;
@@ -123,48 +125,73 @@ impl<'s> Renderer<'s> {
 
     /// Renders one frame.
     pub fn render(&self) -> Frame {
+        let mut frame = Frame::default();
+        self.render_into(&mut frame);
+        frame
+    }
+
+    /// Renders one frame into `frame`, reusing its buffers when they have the right sizes (a
+    /// program rendering many frames saves an allocation and the zeroing of fresh memory per
+    /// frame). The result is the same as [`Self::render`]'s, whatever `frame` held before.
+    pub fn render_into(&self, frame: &mut Frame) {
         match &self.pool {
-            Some(pool) => pool.install(|| self.render_frame()),
-            None => self.render_frame(),
+            Some(pool) => pool.install(|| self.render_frame(frame)),
+            None => self.render_frame(frame),
         }
     }
 
-    fn render_frame(&self) -> Frame {
+    /// Sizes `frame`'s buffers for this renderer. Every pixel of the colour image and of the
+    /// float layer "rgb" is written by each frame; the other buffers (AOVs and float layers
+    /// are written only where a surface is) are cleared.
+    fn reset_frame(&self, frame: &mut Frame) {
         let p = &self.prepared;
-        let (w, h) = (p.width as usize, p.height as usize);
+        let n = p.width as usize * p.height as usize;
+        (frame.width, frame.height) = (p.width, p.height);
+        frame.report = RenderReport::default();
+        frame.color.resize(n * 3, 0);
+        let aovs_match = frame.aovs.len() == self.options.aovs.len()
+            && frame.aovs.iter().zip(&self.options.aovs).all(|((a, _), b)| a == b);
+        if !aovs_match {
+            frame.aovs = self.options.aovs.iter().map(|a| (*a, Pixels::Rgb8(Vec::new()))).collect();
+        }
+        for (aov, pixels) in frame.aovs.iter_mut() {
+            match (pixels, *aov == Aov::Depth) {
+                (Pixels::Gray16(d), true) => {
+                    d.clear();
+                    d.resize(n, 0);
+                }
+                (Pixels::Rgb8(d), false) => {
+                    d.clear();
+                    d.resize(n * 3, 0);
+                }
+                (pixels, true) => *pixels = Pixels::Gray16(vec![0; n]),
+                (pixels, false) => *pixels = Pixels::Rgb8(vec![0; n * 3]),
+            }
+        }
+        if !self.options.float_layers {
+            frame.float_layers.clear();
+        } else {
+            let names = FLOAT_LAYERS.iter().map(|(name, _)| *name).chain(["depth"]);
+            if !frame.float_layers.iter().map(|l| l.name).eq(names) {
+                frame.float_layers = FLOAT_LAYERS
+                    .iter()
+                    .map(|(name, channels)| FloatLayer { name, channels, data: Vec::new() })
+                    .chain([FloatLayer { name: "depth", channels: &["Z"], data: Vec::new() }])
+                    .collect();
+            }
+            for layer in frame.float_layers.iter_mut() {
+                layer.data.clear();
+                layer.data.resize(n * layer.channels.len(), 0.0);
+            }
+        }
+    }
+
+    fn render_frame(&self, frame: &mut Frame) {
+        let p = &self.prepared;
+        let w = p.width as usize;
         let pass = p.geometry_pass();
         let bins = Bins::new(&pass.triangles, p.width, p.height);
-        let mut frame = Frame {
-            width: p.width,
-            height: p.height,
-            color: vec![0u8; w * h * 3],
-            aovs: self
-                .options
-                .aovs
-                .iter()
-                .map(|a| {
-                    (
-                        *a,
-                        if *a == Aov::Depth {
-                            Pixels::Gray16(vec![0; w * h])
-                        } else {
-                            Pixels::Rgb8(vec![0; w * h * 3])
-                        },
-                    )
-                })
-                .collect(),
-            float_layers: if self.options.float_layers {
-                let mut layers: Vec<FloatLayer> = FLOAT_LAYERS
-                    .iter()
-                    .map(|(name, channels)| FloatLayer { name, channels, data: vec![0.0; w * h * 3] })
-                    .collect();
-                layers.push(FloatLayer { name: "depth", channels: &["Z"], data: vec![0.0; w * h] });
-                layers
-            } else {
-                Vec::new()
-            },
-            report: RenderReport::default(),
-        };
+        self.reset_frame(frame);
         // A band is one row of tiles: a contiguous run of image rows in every buffer, so the
         // bands render in parallel straight into the frame.
         let rows = TILE_SIZE as usize;
@@ -215,7 +242,6 @@ impl<'s> Renderer<'s> {
                 frame.report.non_finite_examples.push(pixel);
             }
         }
-        frame
     }
 
     /// Rasterizes, shades and resolves one tile into its band of the frame.
@@ -228,7 +254,7 @@ impl<'s> Renderer<'s> {
         scratch: &mut TileScratch,
         non_finite: &mut Vec<(u32, u32)>,
     ) {
-        let batch = &mut scratch.batch;
+        let TileScratch { batch, slot_of, bytes } = scratch;
         let p = &self.prepared;
         let vis = TileVisibility::rasterize(&pass.triangles, list, rect);
         let stride = p.width as usize;
@@ -236,8 +262,8 @@ impl<'s> Renderer<'s> {
         let background_linear = p.background_linear();
         // The shading set-up of each visible triangle, made when its first pixel comes.
         let mut shaders: Vec<pixel::TriangleShader> = Vec::new();
-        scratch.slot_of.clear();
-        scratch.slot_of.resize(list.len(), NO_SLOT);
+        slot_of.clear();
+        slot_of.resize(list.len(), NO_SLOT);
         let width = (rect[2] - rect[0] + 1) as usize;
         for (py, row) in (rect[1]..).zip(vis.triangle.chunks_exact(width)) {
             // Runs of pixels of one triangle (or of none) along the row.
@@ -259,7 +285,7 @@ impl<'s> Renderer<'s> {
                     }
                     continue;
                 }
-                let slot = &mut scratch.slot_of[id as usize];
+                let slot = &mut slot_of[id as usize];
                 if *slot == NO_SLOT {
                     *slot = shaders.len() as u32;
                     shaders.push(p.triangle_shader(pass, list[id as usize]));
@@ -273,7 +299,7 @@ impl<'s> Renderer<'s> {
                         p.gather_lit_run(shader, py, x0 + done as u32, take, batch);
                         done += take;
                         if batch.room() == 0 {
-                            self.write_lit_batch(batch, band, non_finite);
+                            self.write_lit_batch(batch, bytes, band, non_finite);
                         }
                     }
                 } else {
@@ -284,11 +310,17 @@ impl<'s> Renderer<'s> {
                 }
             }
         }
-        self.write_lit_batch(batch, band, non_finite);
+        self.write_lit_batch(batch, bytes, band, non_finite);
     }
 
     /// Lights the batch's pixels, resolves them into the band and empties the batch.
-    fn write_lit_batch(&self, batch: &mut pixel::LitBatch, band: &mut Band, non_finite: &mut Vec<(u32, u32)>) {
+    fn write_lit_batch(
+        &self,
+        batch: &mut pixel::LitBatch,
+        bytes: &mut resolve::LaneBytes,
+        band: &mut Band,
+        non_finite: &mut Vec<(u32, u32)>,
+    ) {
         if batch.len() == 0 {
             return;
         }
@@ -297,14 +329,14 @@ impl<'s> Renderer<'s> {
         let stride = p.width as usize;
         if self.options.aovs.is_empty() && band.floats.is_empty() {
             // Only the colour: no sample to build.
+            p.encode_lanes(batch, bytes);
+            let bytes = &*bytes;
             for (first, x0, y, count) in batch.runs() {
                 let row = (y - band.y0) as usize * stride + x0 as usize;
                 let pixels = band.color[row * 3..(row + count) * 3].chunks_exact_mut(3);
                 for (i, pixel) in (first..first + count).zip(pixels) {
-                    let sum = batch.components(i).sum();
-                    let finite = sum.is_finite();
-                    pixel.copy_from_slice(&if finite { p.output_bytes(sum) } else { [0; 3] });
-                    if !finite {
+                    pixel.copy_from_slice(&bytes.get(i));
+                    if !bytes.finite[i] {
                         non_finite.push((x0 + (i - first) as u32, y));
                     }
                 }

@@ -5,11 +5,13 @@
 //! that same chain applied to the term alone; the washout mask marks channels whose sum (linear,
 //! before tone mapping) exceeded 1 (SHADING.md §A.4).
 
-use super::pixel::Sample;
+use super::pixel::{LitBatch, Sample};
 use super::prepare::Prepared;
 use crate::color::{quantize_u8, SrgbBytes};
 use crate::image::Aov;
-use crate::scene::LightingModel;
+use crate::scene::{LightingModel, ToneMapping};
+use crate::shading::lanes::BATCH;
+use crate::shading::tonemap;
 use crate::shading::tonemap::tone_map;
 use glam::Vec3;
 
@@ -27,6 +29,7 @@ pub enum AovValue {
     Gray16(u16),
 }
 
+#[inline(always)]
 fn bytes(c: Vec3) -> [u8; 3] {
     [quantize_u8(c.x), quantize_u8(c.y), quantize_u8(c.z)]
 }
@@ -83,6 +86,18 @@ impl Prepared<'_> {
         }
     }
 
+    /// The 8-bit colours of a lit batch's lanes into `out` (what [`Self::resolve`] gives each
+    /// lane's sample, computed for the whole batch at once).
+    pub fn encode_lanes(&self, batch: &LitBatch, out: &mut LaneBytes) {
+        let encoding = match (self.model, self.tone_mapping) {
+            (LightingModel::Textbook, _) => Encoding::Clip,
+            (LightingModel::ThreeJs, ToneMapping::None) => Encoding::Srgb,
+            (LightingModel::ThreeJs, _) => Encoding::LinearSrgb(self.exposure),
+        };
+        debug_assert!(self.model == LightingModel::Textbook || tonemap::is_supported(self.tone_mapping));
+        encode_lanes(batch, encoding, SrgbBytes::get(), out);
+    }
+
     /// Background pixels show the background colour exactly (three.js clears to the hex).
     pub fn background_bytes(&self) -> [u8; 3] {
         bytes(self.background)
@@ -93,6 +108,70 @@ impl Prepared<'_> {
         match self.model {
             LightingModel::Textbook => self.background,
             LightingModel::ThreeJs => crate::color::srgb_to_linear_rgb(self.background),
+        }
+    }
+}
+
+/// A lit batch's resolved colours, a column per channel, and whether the lane's sum is finite
+/// (a non-finite lane is black).
+pub struct LaneBytes {
+    pub rgb: [[u8; BATCH]; 3],
+    pub finite: [bool; BATCH],
+}
+
+impl Default for LaneBytes {
+    fn default() -> Self {
+        LaneBytes { rgb: [[0; BATCH]; 3], finite: [false; BATCH] }
+    }
+}
+
+impl LaneBytes {
+    #[inline]
+    pub fn get(&self, i: usize) -> [u8; 3] {
+        [self.rgb[0][i], self.rgb[1][i], self.rgb[2][i]]
+    }
+}
+
+/// The output chains of [`Prepared::output_bytes`], decided once per batch.
+#[derive(Clone, Copy)]
+enum Encoding {
+    /// textbook: clip and quantise.
+    Clip,
+    /// threejs, no tone mapping: sRGB encode.
+    Srgb,
+    /// threejs, linear tone mapping with this exposure, then the sRGB encode.
+    LinearSrgb(f32),
+}
+
+/// The loop of [`Prepared::encode_lanes`]: the same operations as the pixel-at-a-time chain
+/// (the components' sum in three.js's order, the tone map, the exact byte table), branch-free
+/// per lane.
+#[multiversion::multiversion(targets(
+    "x86_64+avx512f+avx512vl+avx512dq+avx512bw+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
+    "x86_64+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
+    "x86_64+sse4.2",
+    "aarch64+neon",
+))]
+fn encode_lanes(batch: &LitBatch, encoding: Encoding, table: &SrgbBytes, out: &mut LaneBytes) {
+    let srgb = |c: Vec3| [table.byte(c.x), table.byte(c.y), table.byte(c.z)];
+    match encoding {
+        Encoding::Clip => encode_each(batch, out, bytes),
+        Encoding::Srgb => encode_each(batch, out, srgb),
+        Encoding::LinearSrgb(exposure) => {
+            encode_each(batch, out, |c| srgb(tone_map(ToneMapping::Linear, exposure, c).unwrap_or(c)))
+        }
+    }
+}
+
+#[inline(always)]
+fn encode_each(batch: &LitBatch, out: &mut LaneBytes, encode: impl Fn(Vec3) -> [u8; 3]) {
+    for i in 0..BATCH {
+        let sum = batch.components(i).sum();
+        let finite = sum.is_finite();
+        let rgb = encode(sum);
+        out.finite[i] = finite;
+        for (channel, &byte) in out.rgb.iter_mut().zip(&rgb) {
+            channel[i] = if finite { byte } else { 0 };
         }
     }
 }
