@@ -2,10 +2,25 @@
 //!
 //! Each tile's list holds triangle indices in increasing order, so a tile sees its triangles in
 //! the order they were drawn and the LessEqual depth test resolves ties as three.js does (the
-//! later draw wins).
+//! later draw wins). [`Bins::from_chunks`] bins set-up's chunks in parallel — each chunk
+//! sorted by tile on its own, then each tile's list assembled from the chunks in chunk order —
+//! and gives the very lists [`Bins::new`] gives.
 
-use super::triangles::TriangleList;
+use super::setup::RasterTriangle;
+use super::triangles::{Chunked, TriangleList};
 use super::TILE_SIZE;
+use rayon::prelude::*;
+
+/// Calls `f(tile index)` for each tile the triangle's pixel bounds touch, row by row.
+#[inline]
+fn for_each_tile(t: &RasterTriangle, tiles_x: u32, mut f: impl FnMut(usize)) {
+    let [x0, y0, x1, y1] = t.bounds;
+    for ty in y0 / TILE_SIZE..=y1 / TILE_SIZE {
+        for tx in x0 / TILE_SIZE..=x1 / TILE_SIZE {
+            f((ty * tiles_x + tx) as usize);
+        }
+    }
+}
 
 pub struct Bins {
     pub tiles_x: u32,
@@ -19,14 +34,52 @@ impl Bins {
         let tiles_x = width.div_ceil(TILE_SIZE);
         let tiles_y = height.div_ceil(TILE_SIZE);
         let mut lists = vec![Vec::new(); (tiles_x * tiles_y) as usize];
-        triangles.for_each(|id, t| {
-            let [x0, y0, x1, y1] = t.bounds;
-            for ty in y0 / TILE_SIZE..=y1 / TILE_SIZE {
-                for tx in x0 / TILE_SIZE..=x1 / TILE_SIZE {
-                    lists[(ty * tiles_x + tx) as usize].push(id);
+        triangles.for_each(|id, t| for_each_tile(t, tiles_x, |tile| lists[tile].push(id)));
+        Bins { tiles_x, tiles_y, lists }
+    }
+
+    /// The bins of set-up's chunks, built in parallel.
+    pub fn from_chunks(triangles: &Chunked, width: u32, height: u32) -> Bins {
+        let tiles_x = width.div_ceil(TILE_SIZE);
+        let tiles_y = height.div_ceil(TILE_SIZE);
+        let tiles = (tiles_x * tiles_y) as usize;
+        // Per chunk: its ids grouped by tile (a counting sort, which keeps id order within a
+        // tile), and where each tile's group starts.
+        let sorted: Vec<(Vec<u32>, Vec<u32>)> = triangles
+            .chunks()
+            .par_iter()
+            .enumerate()
+            .map(|(c, chunk)| {
+                let mut start = vec![0u32; tiles + 1];
+                for t in chunk {
+                    for_each_tile(t, tiles_x, |tile| start[tile + 1] += 1);
                 }
-            }
-        });
+                for tile in 0..tiles {
+                    start[tile + 1] += start[tile];
+                }
+                let mut next = start.clone();
+                let mut ids = vec![0u32; start[tiles] as usize];
+                for (i, t) in chunk.iter().enumerate() {
+                    let id = Chunked::id(c, i);
+                    for_each_tile(t, tiles_x, |tile| {
+                        ids[next[tile] as usize] = id;
+                        next[tile] += 1;
+                    });
+                }
+                (ids, start)
+            })
+            .collect();
+        let lists = (0..tiles)
+            .into_par_iter()
+            .map(|tile| {
+                let len = sorted.iter().map(|(_, s)| (s[tile + 1] - s[tile]) as usize).sum();
+                let mut list = Vec::with_capacity(len);
+                for (ids, start) in &sorted {
+                    list.extend_from_slice(&ids[start[tile] as usize..start[tile + 1] as usize]);
+                }
+                list
+            })
+            .collect();
         Bins { tiles_x, tiles_y, lists }
     }
 
@@ -37,5 +90,42 @@ impl Bins {
         let x0 = tx * TILE_SIZE;
         let y0 = ty * TILE_SIZE;
         [x0, y0, (x0 + TILE_SIZE).min(width) - 1, (y0 + TILE_SIZE).min(height) - 1]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::raster::setup::{setup_triangle, Cull, Viewport};
+    use glam::Vec4;
+
+    #[test]
+    fn parallel_binning_of_chunks_gives_the_serial_lists() {
+        // Triangles of all sizes over a 300×200 image (5×4 tiles), split into uneven chunks.
+        let viewport = Viewport { width: 300, height: 200 };
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 40) as f32 / (1u64 << 24) as f32 * 2.4 - 1.2
+        };
+        let mut chunks: Vec<Vec<RasterTriangle>> = Vec::new();
+        for len in [0, 37, 1, 250, 0, 80] {
+            let mut chunk = Vec::new();
+            while chunk.len() < len {
+                let (x, y, s) = (next(), next(), next().abs() * 0.5);
+                let v = |dx: f32, dy: f32| Vec4::new(x + dx * s, y + dy * s, 0.0, 1.0);
+                setup_triangle([v(0.0, 0.0), v(1.0, 0.0), v(0.0, 1.0)], &viewport, Cull::None, false, 0, 0, &mut chunk);
+            }
+            chunks.push(chunk);
+        }
+        let flat: Vec<RasterTriangle> = chunks.concat();
+        let chunked = Chunked::new(chunks);
+        let serial = Bins::new(&chunked, 300, 200);
+        assert_eq!(Bins::from_chunks(&chunked, 300, 200).lists, serial.lists);
+        // And the same triangles as one slice bin to the same tiles (ids differ: slice indices).
+        let by_index = Bins::new(&flat, 300, 200);
+        let sizes = |b: &Bins| b.lists.iter().map(Vec::len).collect::<Vec<_>>();
+        assert_eq!(sizes(&by_index), sizes(&serial));
+        assert!(serial.lists.iter().any(|l| l.len() > 10), "the test has busy tiles");
     }
 }

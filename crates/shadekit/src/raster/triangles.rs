@@ -71,6 +71,16 @@ impl Chunked {
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
+
+    pub fn chunks(&self) -> &[Vec<RasterTriangle>] {
+        &self.chunks
+    }
+
+    /// The id of triangle `index` of chunk `chunk`.
+    #[inline]
+    pub fn id(chunk: usize, index: usize) -> u32 {
+        ((chunk as u32) << INDEX_BITS) | index as u32
+    }
 }
 
 impl TriangleList for Chunked {
@@ -82,7 +92,7 @@ impl TriangleList for Chunked {
     fn for_each(&self, mut f: impl FnMut(u32, &RasterTriangle)) {
         for (c, chunk) in self.chunks.iter().enumerate() {
             for (i, t) in chunk.iter().enumerate() {
-                f(((c as u32) << INDEX_BITS) | i as u32, t);
+                f(Chunked::id(c, i), t);
             }
         }
     }

@@ -190,7 +190,7 @@ impl<'s> Renderer<'s> {
         let p = &self.prepared;
         let w = p.width as usize;
         let pass = p.geometry_pass();
-        let bins = Bins::new(&pass.triangles, p.width, p.height);
+        let bins = Bins::from_chunks(&pass.triangles, p.width, p.height);
         self.reset_frame(frame);
         // A band is one row of tiles: a contiguous run of image rows in every buffer, so the
         // bands render in parallel straight into the frame.

@@ -85,6 +85,14 @@ fn weight_planes(t: &RasterTriangle, origin: (u32, u32)) -> [Plane<f32>; 3] {
     })
 }
 
+/// The plane of a vertex attribute over raster triangle `t` (`get(i)`: its value at vertex
+/// `i` of the mesh; `idx`: the original triangle's vertices, which `t.bary` refers to).
+#[inline]
+fn attribute_plane(w: &[Plane<f32>; 3], t: &RasterTriangle, idx: [u32; 3], get: impl Fn(usize) -> Vec3) -> Plane<Vec3> {
+    let orig = idx.map(|i| get(i as usize));
+    Plane::weighted(w, t.bary.map(|b| orig[0] * b.x + orig[1] * b.y + orig[2] * b.z))
+}
+
 impl Prepared<'_> {
     /// Sets up the shading of visible triangle `id`.
     pub fn triangle_shader<'a>(&'a self, pass: &'a GeometryPass, id: u32) -> TriangleShader<'a> {
@@ -97,23 +105,18 @@ impl Prepared<'_> {
         let origin = (t.bounds[0], t.bounds[1]);
         let w = weight_planes(t, origin);
         let divisor = Plane::weighted(&w, [1.0f32; 3]);
-        // Each raster vertex's value of an attribute of the original triangle.
-        let at_vertices = |attr: &dyn Fn(usize) -> Vec3| {
-            let orig = idx.map(|i| attr(i as usize));
-            t.bary.map(|b| orig[0] * b.x + orig[1] * b.y + orig[2] * b.z)
-        };
-        let plane = |attr: &dyn Fn(usize) -> Vec3| Plane::weighted(&w, at_vertices(attr));
-        let position = plane(&|i| verts.out.view_position[i]);
-        let normal = verts.out.view_normal.as_ref().map(|n| plane(&|i| n[i]));
-        let color = verts.base_color.as_ref().map(|c| plane(&|i| c[i]));
+        let plane = |attr: &[Vec3]| attribute_plane(&w, t, idx, |i| attr[i]);
+        let position = plane(&verts.out.view_position);
+        let normal = verts.out.view_normal.as_deref().map(plane);
+        let color = verts.base_color.as_deref().map(plane);
         let gouraud = if draw.mode == Mode::Gouraud {
             let per_vertex = if t.back_facing { &verts.gouraud_back } else { &verts.gouraud_front };
             let g = per_vertex.as_ref().expect("gouraud results for the drawn side");
             Some([
-                plane(&|i| g[i].ambient),
-                plane(&|i| g[i].diffuse),
-                plane(&|i| g[i].specular),
-                plane(&|i| g[i].emissive),
+                attribute_plane(&w, t, idx, |i| g[i].ambient),
+                attribute_plane(&w, t, idx, |i| g[i].diffuse),
+                attribute_plane(&w, t, idx, |i| g[i].specular),
+                attribute_plane(&w, t, idx, |i| g[i].emissive),
             ])
         } else {
             None
