@@ -14,7 +14,7 @@ use rayon::prelude::*;
 /// Calls `f(tile index)` for each tile the triangle's pixel bounds touch, row by row.
 #[inline]
 fn for_each_tile(t: &RasterTriangle, tiles_x: u32, mut f: impl FnMut(usize)) {
-    let [x0, y0, x1, y1] = t.bounds;
+    let [x0, y0, x1, y1] = t.bounds();
     for ty in y0 / TILE_SIZE..=y1 / TILE_SIZE {
         for tx in x0 / TILE_SIZE..=x1 / TILE_SIZE {
             f((ty * tiles_x + tx) as usize);

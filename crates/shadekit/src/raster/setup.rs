@@ -22,7 +22,12 @@ pub enum Cull {
 }
 
 /// A triangle ready for the tile rasterizer.
-#[derive(Clone, Copy, Debug, PartialEq)]
+///
+/// Kept small (88 bytes): a frame holds one per visible piece of every mesh. The barycentric
+/// coordinates of its corners in the original triangle are stored only for pieces of clipped
+/// triangles; an unclipped triangle's corners are the original vertices, possibly with the
+/// last two swapped (see [`RasterTriangle::bary`]).
+#[derive(Clone, Debug, PartialEq)]
 pub struct RasterTriangle {
     /// Vertex positions, fixed point (1/256 px), y down; ordered for positive area.
     pub x: [i32; 3],
@@ -33,18 +38,41 @@ pub struct RasterTriangle {
     pub z: [f32; 3],
     /// 1 / w_clip of each vertex (perspective correction).
     pub inv_w: [f32; 3],
-    /// Barycentric coordinates of each vertex in the original (unclipped) triangle.
-    pub bary: [Vec3; 3],
-    /// Inclusive pixel bounds, clamped to the image: `[x0, y0, x1, y1]`.
-    pub bounds: [u32; 4],
+    /// Barycentric coordinates of each vertex in the original triangle, for a piece of a
+    /// clipped triangle.
+    clipped_bary: Option<Box<[Vec3; 3]>>,
+    /// Inclusive pixel bounds, clamped to the image: `[x0, y0, x1, y1]` (image sides are at
+    /// most 16384).
+    bounds: [u16; 4],
     /// The original triangle was back-facing (counts after a mirror flip).
     pub back_facing: bool,
+    /// Unclipped, with the original's second and third vertices swapped (for positive area).
+    swapped: bool,
     /// Draw index and triangle index within the draw.
     pub draw: u32,
     pub triangle: u32,
 }
 
+const _: () = assert!(crate::image::MAX_IMAGE_SIDE <= u16::MAX as u32 + 1);
+const _: () = assert!(std::mem::size_of::<RasterTriangle>() <= 88);
+
 impl RasterTriangle {
+    /// Inclusive pixel bounds, clamped to the image: `[x0, y0, x1, y1]`.
+    #[inline]
+    pub fn bounds(&self) -> [u32; 4] {
+        self.bounds.map(u32::from)
+    }
+
+    /// Barycentric coordinates of each vertex in the original (unclipped) triangle.
+    #[inline]
+    pub fn bary(&self) -> [Vec3; 3] {
+        match &self.clipped_bary {
+            Some(b) => **b,
+            None if self.swapped => [Vec3::X, Vec3::Z, Vec3::Y],
+            None => [Vec3::X, Vec3::Y, Vec3::Z],
+        }
+    }
+
     /// Edge function `k` (the edge opposite vertex `k`) at a fixed-point point.
     #[inline]
     pub fn edge(&self, k: usize, px: i64, py: i64) -> i64 {
@@ -156,11 +184,12 @@ pub fn setup_triangle(
         }
         Clipped::Polygon(p) => (p.vertices, p.len),
     };
+    let clipped = !(len == 3 && poly[..3] == originals);
     let mut sv = [viewport.project(&poly[0]); 9];
     for i in 1..len {
         sv[i] = viewport.project(&poly[i]);
     }
-    setup_polygon(&sv[..len], viewport, cull, mirrored, draw, triangle, out);
+    setup_polygon(&sv[..len], clipped, viewport, cull, mirrored, draw, triangle, out);
 }
 
 /// [`setup_triangle`] for a triangle whose three vertices are all inside the clip volume
@@ -179,13 +208,16 @@ pub fn setup_projected(
     let bary = [Vec3::X, Vec3::Y, Vec3::Z];
     let sv: [ScreenVertex; 3] =
         std::array::from_fn(|k| ScreenVertex { x: v[k].x, y: v[k].y, z: v[k].z, inv_w: v[k].inv_w, bary: bary[k] });
-    setup_polygon(&sv, viewport, cull, mirrored, draw, triangle, out);
+    setup_polygon(&sv, false, viewport, cull, mirrored, draw, triangle, out);
 }
 
-/// Facing, culling and the fan of raster triangles of a projected convex polygon.
+/// Facing, culling and the fan of raster triangles of a projected convex polygon (`clipped`:
+/// made by clipping, else the original triangle with barycentrics X, Y, Z).
 #[inline]
+#[allow(clippy::too_many_arguments)]
 fn setup_polygon(
     sv: &[ScreenVertex],
+    clipped: bool,
     viewport: &Viewport,
     cull: Cull,
     mirrored: bool,
@@ -219,7 +251,8 @@ fn setup_polygon(
         if area == 0 || (area > 0) != (total > 0) {
             continue;
         }
-        if area < 0 {
+        let swapped = area < 0;
+        if swapped {
             std::mem::swap(&mut b, &mut c);
             area = -area;
         }
@@ -230,9 +263,10 @@ fn setup_polygon(
             area,
             z: [a.z, b.z, c.z],
             inv_w: [a.inv_w, b.inv_w, c.inv_w],
-            bary: [a.bary, b.bary, c.bary],
-            bounds,
+            clipped_bary: clipped.then(|| Box::new([a.bary, b.bary, c.bary])),
+            bounds: bounds.map(|b| b as u16),
             back_facing,
+            swapped: swapped && !clipped,
             draw,
             triangle,
         });

@@ -32,10 +32,11 @@ struct Spans {
 
 impl Spans {
     fn new(t: &RasterTriangle, rect: [u32; 4]) -> Option<Spans> {
-        let x0 = t.bounds[0].max(rect[0]);
-        let y0 = t.bounds[1].max(rect[1]);
-        let x1 = t.bounds[2].min(rect[2]);
-        let y1 = t.bounds[3].min(rect[3]);
+        let bounds = t.bounds();
+        let x0 = bounds[0].max(rect[0]);
+        let y0 = bounds[1].max(rect[1]);
+        let x1 = bounds[2].min(rect[2]);
+        let y1 = bounds[3].min(rect[3]);
         if x0 > x1 || y0 > y1 {
             return None;
         }

@@ -116,7 +116,7 @@ mod tests {
             n,
             &mut out,
         );
-        out[0]
+        out[0].clone()
     }
 
     #[test]

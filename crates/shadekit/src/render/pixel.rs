@@ -86,11 +86,11 @@ fn weight_planes(t: &RasterTriangle, origin: (u32, u32)) -> [Plane<f32>; 3] {
 }
 
 /// The plane of a vertex attribute over raster triangle `t` (`get(i)`: its value at vertex
-/// `i` of the mesh; `idx`: the original triangle's vertices, which `t.bary` refers to).
+/// `i` of the mesh; `idx`: the original triangle's vertices, which `t.bary()` refers to).
 #[inline]
 fn attribute_plane(w: &[Plane<f32>; 3], t: &RasterTriangle, idx: [u32; 3], get: impl Fn(usize) -> Vec3) -> Plane<Vec3> {
     let orig = idx.map(|i| get(i as usize));
-    Plane::weighted(w, t.bary.map(|b| orig[0] * b.x + orig[1] * b.y + orig[2] * b.z))
+    Plane::weighted(w, t.bary().map(|b| orig[0] * b.x + orig[1] * b.y + orig[2] * b.z))
 }
 
 impl Prepared<'_> {
@@ -102,7 +102,8 @@ impl Prepared<'_> {
         let first = draw.first_index + t.triangle as usize * 3;
         let idx = [draw.mesh.indices[first], draw.mesh.indices[first + 1], draw.mesh.indices[first + 2]];
         let needs_face = draw.mode == Mode::Flat || draw.mode == Mode::Unlit && verts.out.view_normal.is_none();
-        let origin = (t.bounds[0], t.bounds[1]);
+        let bounds = t.bounds();
+        let origin = (bounds[0], bounds[1]);
         let w = weight_planes(t, origin);
         let divisor = Plane::weighted(&w, [1.0f32; 3]);
         let plane = |attr: &[Vec3]| attribute_plane(&w, t, idx, |i| attr[i]);
