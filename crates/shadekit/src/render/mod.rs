@@ -87,6 +87,27 @@ struct TileScratch {
 
 const NO_SLOT: u32 = u32::MAX;
 
+/// A tile's row of background pixels, to copy from.
+fn scratch_background_row(rgb: [u8; 3]) -> [u8; 3 * TILE_SIZE as usize] {
+    std::array::from_fn(|i| rgb[i % 3])
+}
+
+/// How many values at the start of `row` equal the first (`row` is not empty). Compares
+/// sixteen at a time, which compiles to SIMD compares.
+#[inline]
+fn run_length(row: &[u32]) -> usize {
+    let first = row[0];
+    let mut n = 0;
+    for chunk in row.chunks_exact(16) {
+        if chunk.iter().fold(true, |all, &t| all & (t == first)) {
+            n += 16;
+        } else {
+            break;
+        }
+    }
+    n + row[n..].iter().take_while(|&&t| t == first).count()
+}
+
 /// The EXR's float layers besides depth: the final colour, the four terms, the normal.
 const FLOAT_LAYERS: [(&str, &[&str]); 6] = [
     ("rgb", &["R", "G", "B"]),
@@ -258,8 +279,8 @@ impl<'s> Renderer<'s> {
         let p = &self.prepared;
         let vis = TileVisibility::rasterize(&pass.triangles, list, rect);
         let stride = p.width as usize;
-        let background = p.background_bytes();
         let background_linear = p.background_linear();
+        let background_row = &scratch_background_row(p.background_bytes());
         // The shading set-up of each visible triangle, made when its first pixel comes.
         let mut shaders: Vec<pixel::TriangleShader> = Vec::new();
         slot_of.clear();
@@ -270,14 +291,12 @@ impl<'s> Renderer<'s> {
             let mut x = 0;
             while x < width {
                 let id = row[x];
-                let run = row[x..].iter().take_while(|&&t| t == id).count();
+                let run = run_length(&row[x..]);
                 let x0 = rect[0] + x as u32;
                 x += run;
                 if id == NO_TRIANGLE {
                     let at = (py - band.y0) as usize * stride + x0 as usize;
-                    for c in band.color[at * 3..(at + run) * 3].chunks_exact_mut(3) {
-                        c.copy_from_slice(&background);
-                    }
+                    band.color[at * 3..(at + run) * 3].copy_from_slice(&background_row[..run * 3]);
                     if let Some(rgb) = band.floats.first_mut() {
                         for c in rgb[at * 3..(at + run) * 3].chunks_exact_mut(3) {
                             c.copy_from_slice(&background_linear.to_array());
@@ -384,6 +403,21 @@ impl<'s> Renderer<'s> {
                 layer[at * 3..at * 3 + 3].copy_from_slice(&v.to_array());
             }
             band.floats[FLOAT_LAYERS.len()][at] = sample.view_depth;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::run_length;
+
+    #[test]
+    fn run_length_counts_the_leading_equal_values() {
+        for len in [1, 2, 15, 16, 17, 31, 32, 33, 64] {
+            for run in 1..=len {
+                let row: Vec<u32> = (0..len).map(|i| if i < run { 7 } else { 8 }).collect();
+                assert_eq!(run_length(&row), run, "run {run} of {len}");
+            }
         }
     }
 }
