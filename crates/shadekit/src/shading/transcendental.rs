@@ -9,14 +9,14 @@
 //!
 //! Both evaluate in f64 and round once to f32: `pow(x, y) = 2^(y·log2 x)` with log2 from the
 //! `atanh` series on `s = (m − 1)/(m + 1)`, `m ∈ [√½, √2)`, and 2^t from `2^round(t)` times a
-//! Taylor polynomial of `e^(f·ln 2)`, `|f| ≤ ½`. The f64 result is within ~1e-13 (relative) of
+//! Taylor polynomial of `e^(f·ln 2)`, `|f| ≤ ½`. The f64 result is within ~3e-13 (relative) of
 //! the exact value, so the f32 is the correctly rounded one except when the exact value lies
 //! within that distance of a rounding boundary — as for glibc's (not always correctly rounded)
 //! `powf`, whose results these match on all but a tiny fraction of inputs (see the tests).
 
-/// `1/k!` for k = 0..=13: the Taylor coefficients of `e^r` (|r| ≤ ln2/2 ≈ 0.347, so the
-/// omitted term r¹⁴/14! < 5e-18).
-const EXP_TAYLOR: [f64; 14] = [
+/// `1/k!` for k = 0..=10: the Taylor coefficients of `e^r` (|r| ≤ ln2/2 ≈ 0.347, so the
+/// omitted terms are < 2.3e-13 of the result).
+const EXP_TAYLOR: [f64; 11] = [
     1.0,
     1.0,
     1.0 / 2.0,
@@ -28,9 +28,6 @@ const EXP_TAYLOR: [f64; 14] = [
     1.0 / 40320.0,
     1.0 / 362880.0,
     1.0 / 3628800.0,
-    1.0 / 39916800.0,
-    1.0 / 479001600.0,
-    1.0 / 6227020800.0,
 ];
 
 /// `2/(2k + 1)` for k = 0..=8: `ln m = Σ 2·s^(2k+1)/(2k + 1)` (|s| ≤ 0.1716, so the omitted
@@ -85,8 +82,8 @@ fn exp2_in_range(t: f64) -> f64 {
     let n = rounded - ROUND_MAGIC; // round(t), ties to even
     let f = t - n; // exact, |f| ≤ ½
     let r = f * LN_2;
-    let mut poly = EXP_TAYLOR[13];
-    for &c in EXP_TAYLOR[..13].iter().rev() {
+    let mut poly = EXP_TAYLOR[10];
+    for &c in EXP_TAYLOR[..10].iter().rev() {
         poly = poly * r + c;
     }
     // 2^n from its exponent field: the low bits of `rounded` hold n (two's complement).
