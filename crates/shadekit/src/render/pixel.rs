@@ -259,13 +259,37 @@ fn interpolate_run(
     view: [&mut [f32]; 3],
     base_color: [&mut [f32]; 3],
 ) {
+    // The common case (smooth normals, the material colour, a perspective camera) without
+    // the work of the others.
+    match (run.face_normal, run.material_color, run.orthographic) {
+        (None, Some(color), false) => {
+            base_color.into_iter().zip(color.to_array()).for_each(|(c, v)| c.fill(v));
+            interpolate::<true>(run, position, normal, view, None);
+        }
+        _ => interpolate::<false>(run, position, normal, view, Some(base_color)),
+    }
+}
+
+/// [`interpolate_run`]'s loop; `SMOOTH_ONLY`: the run has smooth normals, no vertex colours
+/// (`base_color` is `None`) and a perspective camera.
+#[inline(always)]
+fn interpolate<const SMOOTH_ONLY: bool>(
+    run: &LitRun,
+    position: [&mut [f32]; 3],
+    normal: [&mut [f32]; 3],
+    view: [&mut [f32]; 3],
+    base_color: Option<[&mut [f32]; 3]>,
+) {
     let [px, py, pz] = position;
     let [nx, ny, nz] = normal;
     let [vx, vy, vz] = view;
-    let [cx, cy, cz] = base_color;
     let n = px.len();
     let (py, pz, nx, ny, nz) = (&mut py[..n], &mut pz[..n], &mut nx[..n], &mut ny[..n], &mut nz[..n]);
-    let (vx, vy, vz, cx, cy, cz) = (&mut vx[..n], &mut vy[..n], &mut vz[..n], &mut cx[..n], &mut cy[..n], &mut cz[..n]);
+    let (vx, vy, vz) = (&mut vx[..n], &mut vy[..n], &mut vz[..n]);
+    let (mut x0, mut y0, mut z0) = ([], [], []);
+    let [cx, cy, cz] = base_color.unwrap_or([&mut x0, &mut y0, &mut z0]);
+    let m = if SMOOTH_ONLY { 0 } else { n };
+    let (cx, cy, cz) = (&mut cx[..m], &mut cy[..m], &mut cz[..m]);
     let face = run.face_normal.unwrap_or(Vec3::ZERO);
     let material_color = run.material_color.unwrap_or(Vec3::ZERO);
     let (use_face, use_material, ortho) = (run.face_normal.is_some(), run.material_color.is_some(), run.orthographic);
@@ -275,15 +299,20 @@ fn interpolate_run(
         let p = run.position.at(x, y) * inv;
         // The divisor is positive, so the normal's direction needs no division.
         let smooth = run.normal.at(x, y).normalize_or_zero() * run.sign;
-        let color = run.color.at(x, y) * inv;
         let v = (-p).normalize_or_zero();
-        let nrm = if use_face { face } else { smooth };
-        let v = if ortho { Vec3::Z } else { v };
-        let c = if use_material { material_color } else { color };
         (px[i], py[i], pz[i]) = (p.x, p.y, p.z);
-        (nx[i], ny[i], nz[i]) = (nrm.x, nrm.y, nrm.z);
-        (vx[i], vy[i], vz[i]) = (v.x, v.y, v.z);
-        (cx[i], cy[i], cz[i]) = (c.x, c.y, c.z);
+        if SMOOTH_ONLY {
+            (nx[i], ny[i], nz[i]) = (smooth.x, smooth.y, smooth.z);
+            (vx[i], vy[i], vz[i]) = (v.x, v.y, v.z);
+        } else {
+            let color = run.color.at(x, y) * inv;
+            let nrm = if use_face { face } else { smooth };
+            let v = if ortho { Vec3::Z } else { v };
+            let c = if use_material { material_color } else { color };
+            (nx[i], ny[i], nz[i]) = (nrm.x, nrm.y, nrm.z);
+            (vx[i], vy[i], vz[i]) = (v.x, v.y, v.z);
+            (cx[i], cy[i], cz[i]) = (c.x, c.y, c.z);
+        }
     }
 }
 
