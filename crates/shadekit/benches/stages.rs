@@ -1,4 +1,5 @@
-//! Per-stage benchmarks (criterion): vertex, setup, bin, raster, shade, resolve, and the whole
+//! Per-stage benchmarks (criterion): vertex, setup, bin, raster, shade (one point at a time and
+//! in SIMD lanes), resolve, and the whole
 //! frame, on a 250k-triangle sphere at 1920×1080 — so a regression shows in the stage where
 //! it happens. `cargo bench -p shadekit`. Speed claims against other renderers come from
 //! `bench/run`, which measures them side by side.
@@ -13,6 +14,7 @@ use shadekit::raster::tile::TileVisibility;
 use shadekit::raster::vertex::{transform, VertexOutput};
 use shadekit::render::{RenderOptions, Renderer};
 use shadekit::scene::*;
+use shadekit::shading::lanes::{shade_lanes, Lanes, BATCH};
 use shadekit::shading::{shade, LightSet, SurfaceMaterial, SurfacePoint};
 
 const W: u32 = 1920;
@@ -109,6 +111,18 @@ fn stages(c: &mut Criterion) {
             }
         })
     });
+    c.bench_function("shade 4096 points in lanes of 64 (threejs phong, 3 lights)", |b| {
+        b.iter(|| {
+            for chunk in points.chunks(BATCH) {
+                let mut lanes = Lanes::<BATCH>::default();
+                for p in chunk {
+                    lanes.push(&material, p);
+                }
+                shade_lanes(LightingModel::ThreeJs, &lights, &mut lanes);
+                black_box(&lanes);
+            }
+        })
+    });
     let table = SrgbBytes::get();
     let values: Vec<f32> = (0..4096).map(|i| i as f32 / 4096.0).collect();
     c.bench_function("resolve 4096 values (sRGB bytes)", |b| {
@@ -117,7 +131,8 @@ fn stages(c: &mut Criterion) {
     let renderer = Renderer::new(&s, RenderOptions::default()).unwrap();
     let mut group = c.benchmark_group("frame");
     group.sample_size(10);
-    group.bench_function("sphere 250k at 1920x1080", |b| b.iter(|| black_box(renderer.render())));
+    let mut frame = renderer.render();
+    group.bench_function("sphere 250k at 1920x1080", |b| b.iter(|| renderer.render_into(black_box(&mut frame))));
     group.finish();
 }
 
