@@ -311,11 +311,25 @@ impl<'s> Renderer<'s> {
                 }
                 let slot = *slot as usize;
                 let shader = &shaders[slot];
-                if p.lit_per_pixel(shader) {
+                let kind = if p.lit_per_pixel(shader) {
+                    Some(pixel::BatchKind::Lit)
+                } else {
+                    shader.is_gouraud().then_some(pixel::BatchKind::Gouraud)
+                };
+                if let Some(kind) = kind {
+                    if !batch.start(kind) {
+                        self.write_lit_batch(batch, bytes, band, non_finite);
+                        batch.start(kind);
+                    }
                     let mut done = 0;
                     while done < run {
                         let take = (run - done).min(batch.room());
-                        p.gather_lit_run(shader, py, x0 + done as u32, take, batch);
+                        match kind {
+                            pixel::BatchKind::Lit => p.gather_lit_run(shader, py, x0 + done as u32, take, batch),
+                            pixel::BatchKind::Gouraud => {
+                                p.gather_gouraud_run(shader, py, x0 + done as u32, take, batch)
+                            }
+                        }
                         done += take;
                         if batch.room() == 0 {
                             self.write_lit_batch(batch, bytes, band, non_finite);

@@ -69,6 +69,13 @@ pub struct TriangleShader<'a> {
     gouraud: Option<[Plane<Vec3>; 4]>,
 }
 
+impl TriangleShader<'_> {
+    /// A Gouraud triangle: its pixels interpolate terms lit at the vertices.
+    pub fn is_gouraud(&self) -> bool {
+        self.gouraud.is_some()
+    }
+}
+
 /// The planes of λₖ/wₖ (k = 0, 1, 2) over pixel coordinates relative to `origin`.
 fn weight_planes(t: &RasterTriangle, origin: (u32, u32)) -> [Plane<f32>; 3] {
     let inv_area = 1.0 / t.area as f64;
@@ -154,6 +161,7 @@ impl Prepared<'_> {
         let start = batch.lanes.len;
         let lanes = start..start + count;
         assert!(lanes.end <= BATCH, "the caller splits runs to fit the batch");
+        assert!(batch.kind == BatchKind::Lit, "the caller starts a lit batch");
         let m = s.material;
         let zero = Plane { c: Vec3::ZERO, dx: Vec3::ZERO, dy: Vec3::ZERO };
         let run = LitRun {
@@ -187,39 +195,69 @@ impl Prepared<'_> {
         batch.runs.push((x0, py, count as u32));
     }
 
-    /// Lights a full or final [`LitBatch`]; lane `i`'s sample is then [`LitBatch::sample`].
-    pub fn light_batch(&self, batch: &mut LitBatch) {
-        shade_lanes(self.model, &self.lights, &mut batch.lanes);
+    /// Interpolates the pixels `x0 .. x0 + count` of row `py` of a Gouraud triangle (the lit
+    /// terms of its vertices) into the lanes of `batch` ([`BatchKind::Gouraud`]), which must
+    /// have room for them; as [`Self::gather_lit_run`], branch-free per pixel.
+    pub fn gather_gouraud_run(&self, s: &TriangleShader, py: u32, x0: u32, count: usize, batch: &mut LitBatch) {
+        let start = batch.lanes.len;
+        let lanes = start..start + count;
+        assert!(lanes.end <= BATCH, "the caller splits runs to fit the batch");
+        assert!(batch.kind == BatchKind::Gouraud, "the caller starts a Gouraud batch");
+        let terms = *s.gouraud.as_ref().expect("gouraud planes for a gouraud draw");
+        let run = GouraudRun {
+            divisor: s.divisor,
+            position: s.position,
+            normal: s.normal.expect("gouraud draws have normals"),
+            terms,
+            x0: (x0 - s.origin.0) as i32,
+            y: (py - s.origin.1) as f32,
+            sign: if s.back_facing { -1.0 } else { 1.0 },
+        };
+        let b = &mut batch.lanes;
+        interpolate_gouraud_run(
+            &run,
+            &mut batch.scratch,
+            b.position.columns_mut(lanes.clone()),
+            b.normal.columns_mut(lanes.clone()),
+            [
+                b.ambient.columns_mut(lanes.clone()),
+                b.diffuse.columns_mut(lanes.clone()),
+                b.specular.columns_mut(lanes.clone()),
+                batch.emissive.columns_mut(lanes),
+            ],
+        );
+        b.len += count;
+        batch.runs.push((x0, py, count as u32));
     }
 
-    /// Interpolates pixel (px, py) of the triangle `s` was set up for, when it needs no
-    /// lighting per pixel (unlit, Gouraud, textbook flat): the finished sample.
+    /// Lights a full or final [`LitBatch`] (a Gouraud batch is lit already); lane `i`'s sample
+    /// is then [`LitBatch::sample`].
+    pub fn light_batch(&self, batch: &mut LitBatch) {
+        if batch.kind == BatchKind::Lit {
+            shade_lanes(self.model, &self.lights, &mut batch.lanes);
+        }
+    }
+
+    /// Interpolates pixel (px, py) of the triangle `s` was set up for, when it is neither lit
+    /// per pixel nor Gouraud (those go through a [`LitBatch`]): unlit, or textbook flat (the
+    /// face's colour). The finished sample.
     pub fn unlit_sample(&self, s: &TriangleShader, px: u32, py: u32) -> Sample {
+        debug_assert!(!self.lit_per_pixel(s) && !s.is_gouraud());
         let x = (px - s.origin.0) as f32;
         let y = (py - s.origin.1) as f32;
         let inv = 1.0 / s.divisor.at(x, y);
         let position = s.position.at(x, y) * inv;
         let sign = if s.back_facing { -1.0 } else { 1.0 };
-        let smooth_normal = || s.normal.map(|n| n.at(x, y).normalize_or_zero() * sign).unwrap_or(s.face.normal);
         let (components, normal) = match s.draw.mode {
             Mode::Unlit => {
                 let base_color = match &s.color {
                     Some(c) => c.at(x, y) * inv,
                     None => s.material.color,
                 };
-                (Components { emissive: base_color, ..Components::ZERO }, smooth_normal())
+                let normal = s.normal.map(|n| n.at(x, y).normalize_or_zero() * sign).unwrap_or(s.face.normal);
+                (Components { emissive: base_color, ..Components::ZERO }, normal)
             }
-            Mode::Gouraud => {
-                let g = s.gouraud.as_ref().expect("gouraud planes for a gouraud draw");
-                let c = Components {
-                    ambient: g[0].at(x, y) * inv,
-                    diffuse: g[1].at(x, y) * inv,
-                    specular: g[2].at(x, y) * inv,
-                    emissive: g[3].at(x, y) * inv,
-                };
-                (c, smooth_normal())
-            }
-            Mode::Flat | Mode::Phong => (s.face.components, s.face.normal),
+            Mode::Flat | Mode::Phong | Mode::Gouraud => (s.face.components, s.face.normal),
         };
         Sample { components, normal, view_depth: -position.z }
     }
@@ -316,18 +354,86 @@ fn interpolate<const SMOOTH_ONLY: bool>(
     }
 }
 
+/// What the pixels of one row run of a Gouraud triangle interpolate.
+struct GouraudRun {
+    divisor: Plane<f32>,
+    position: Plane<Vec3>,
+    normal: Plane<Vec3>,
+    /// Ambient, diffuse, specular, emitted.
+    terms: [Plane<Vec3>; 4],
+    x0: i32,
+    y: f32,
+    sign: f32,
+}
+
+/// The position, normal and four terms of each pixel of a Gouraud run, into columns of its
+/// length: the operations of [`Prepared::unlit_sample`], in SIMD lanes.
+#[multiversion::multiversion(targets(
+    "x86_64+avx512f+avx512vl+avx512dq+avx512bw+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
+    "x86_64+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
+    "x86_64+sse4.2",
+    "aarch64+neon",
+))]
+#[allow(clippy::needless_range_loop)] // `i` is the pixel's offset as well as its column index
+fn interpolate_gouraud_run(
+    run: &GouraudRun,
+    out: &mut [[f32; BATCH]; 18],
+    position: [&mut [f32]; 3],
+    normal: [&mut [f32]; 3],
+    terms: [[&mut [f32]; 3]; 4],
+) {
+    // Computed into the columns of one scratch array (which the compiler knows apart, so the
+    // loop vectorises without run-time overlap checks between 18 output slices), then copied.
+    let n = position[0].len().min(BATCH);
+    let [ta, td, ts, te] = run.terms;
+    for i in 0..n {
+        let (x, y) = ((run.x0 + i as i32) as f32, run.y);
+        let inv = 1.0 / run.divisor.at(x, y);
+        let p = run.position.at(x, y) * inv;
+        let nrm = run.normal.at(x, y).normalize_or_zero() * run.sign;
+        let (a, d, s, e) = (ta.at(x, y) * inv, td.at(x, y) * inv, ts.at(x, y) * inv, te.at(x, y) * inv);
+        for (k, v) in [p, nrm, a, d, s, e].into_iter().enumerate() {
+            out[3 * k][i] = v.x;
+            out[3 * k + 1][i] = v.y;
+            out[3 * k + 2][i] = v.z;
+        }
+    }
+    let [t0, t1, t2, t3] = terms;
+    for (column, values) in position.into_iter().chain(normal).chain(t0).chain(t1).chain(t2).chain(t3).zip(out.iter()) {
+        column.copy_from_slice(&values[..n]);
+    }
+}
+
+/// What a [`LitBatch`]'s lanes hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BatchKind {
+    /// Surface points to light ([`Prepared::gather_lit_run`]).
+    Lit,
+    /// Terms interpolated from lit vertices ([`Prepared::gather_gouraud_run`]): nothing to light.
+    Gouraud,
+}
+
 /// Up to [`BATCH`] pixels waiting for their lighting, as lanes.
 pub struct LitBatch {
+    pub kind: BatchKind,
     pub lanes: Lanes<BATCH>,
     /// Each lane's emitted term (its material's).
     emissive: Soa3<BATCH>,
     /// The row runs the lanes came from, in lane order: `(x0, y, count)`.
     runs: Vec<(u32, u32, u32)>,
+    /// Where a Gouraud run is interpolated before it is copied into the lanes.
+    scratch: Box<[[f32; BATCH]; 18]>,
 }
 
 impl Default for LitBatch {
     fn default() -> Self {
-        LitBatch { lanes: Lanes::default(), emissive: Soa3::ZERO, runs: Vec::with_capacity(BATCH) }
+        LitBatch {
+            kind: BatchKind::Lit,
+            lanes: Lanes::default(),
+            emissive: Soa3::ZERO,
+            runs: Vec::with_capacity(BATCH),
+            scratch: Box::new([[0.0; BATCH]; 18]),
+        }
     }
 }
 
@@ -343,6 +449,14 @@ impl LitBatch {
     pub fn clear(&mut self) {
         self.lanes.len = 0;
         self.runs.clear();
+    }
+
+    /// Makes the (empty or `kind`) batch a `kind` batch; false when it holds the other kind.
+    pub fn start(&mut self, kind: BatchKind) -> bool {
+        if self.len() == 0 {
+            self.kind = kind;
+        }
+        self.kind == kind
     }
 
     /// The batch's runs as `(first lane, x0, y, count)`.
