@@ -76,6 +76,15 @@ impl Chunked {
         &self.chunks
     }
 
+    /// The chunks back, emptied but with their allocations, for the next frame's set-up.
+    pub fn into_empty_chunks(self) -> Vec<Vec<RasterTriangle>> {
+        let mut chunks = self.chunks;
+        for c in &mut chunks {
+            c.clear();
+        }
+        chunks
+    }
+
     /// The id of triangle `index` of chunk `chunk`.
     #[inline]
     pub fn id(chunk: usize, index: usize) -> u32 {

@@ -162,7 +162,10 @@ impl Prepared<'_> {
         }
     }
 
-    pub fn geometry_pass(&self) -> GeometryPass {
+    /// The frame's geometry work. `recycled`: empty triangle chunks of an earlier frame, whose
+    /// allocations set-up reuses (a frame of a big mesh would otherwise allocate, fault in and
+    /// free its size in memory each time).
+    pub fn geometry_pass(&self, mut recycled: Vec<Vec<RasterTriangle>>) -> GeometryPass {
         let vertices: Vec<DrawVertices> = self.draws.par_iter().map(|d| self.vertex_stage(d)).collect();
         // Set-up work in chunks of SETUP_CHUNK triangles in (draw, triangle) order, a chunk
         // spanning draws where they are small, so one big mesh spreads over the threads and
@@ -182,10 +185,14 @@ impl Prepared<'_> {
                 start = end;
             }
         }
+        recycled.resize_with(chunks.len(), Vec::new);
         let chunks: Vec<Vec<RasterTriangle>> = chunks
             .into_par_iter()
-            .map(|segments| {
-                let mut tris = Vec::new();
+            .zip(recycled)
+            .map(|(segments, mut tris)| {
+                // Most triangles give one raster triangle (clipping may give more, culling none).
+                tris.clear();
+                tris.reserve(segments.iter().map(|(_, r)| r.len()).sum());
                 for (i, range) in segments {
                     self.setup_range(i, &self.draws[i], &vertices[i], range, &mut tris);
                 }

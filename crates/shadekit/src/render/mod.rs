@@ -16,6 +16,7 @@ pub use auto_camera::auto_camera;
 
 use crate::image::{Aov, FloatLayer, Frame, Pixels, RenderReport, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 use crate::raster::bin::Bins;
+use crate::raster::setup::RasterTriangle;
 use crate::raster::tile::{TileVisibility, NO_TRIANGLE};
 use crate::raster::TILE_SIZE;
 use crate::scene::Scene;
@@ -52,6 +53,8 @@ pub struct Renderer<'s> {
     prepared: Prepared<'s>,
     options: RenderOptions,
     pool: Option<rayon::ThreadPool>,
+    /// The last frame's raster triangle chunks, emptied, for the next frame to fill.
+    recycled: std::sync::Mutex<Vec<Vec<RasterTriangle>>>,
 }
 
 /// Renders `scene` once.
@@ -133,7 +136,7 @@ impl<'s> Renderer<'s> {
             ),
             None => None,
         };
-        Ok(Renderer { prepared, options, pool })
+        Ok(Renderer { prepared, options, pool, recycled: Default::default() })
     }
 
     pub fn width(&self) -> u32 {
@@ -210,7 +213,8 @@ impl<'s> Renderer<'s> {
     fn render_frame(&self, frame: &mut Frame) {
         let p = &self.prepared;
         let w = p.width as usize;
-        let pass = p.geometry_pass();
+        let recycled = std::mem::take(&mut *self.recycled.lock().unwrap_or_else(|e| e.into_inner()));
+        let pass = p.geometry_pass(recycled);
         let bins = Bins::from_chunks(&pass.triangles, p.width, p.height);
         self.reset_frame(frame);
         // A band is one row of tiles: a contiguous run of image rows in every buffer, so the
@@ -257,6 +261,7 @@ impl<'s> Renderer<'s> {
                 non_finite
             })
             .collect();
+        *self.recycled.lock().unwrap_or_else(|e| e.into_inner()) = pass.triangles.into_empty_chunks();
         for pixel in non_finite.into_iter().flatten() {
             frame.report.non_finite_pixels += 1;
             if frame.report.non_finite_examples.len() < 16 {
