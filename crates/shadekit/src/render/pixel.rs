@@ -214,18 +214,7 @@ impl Prepared<'_> {
             sign: if s.back_facing { -1.0 } else { 1.0 },
         };
         let b = &mut batch.lanes;
-        interpolate_gouraud_run(
-            &run,
-            &mut batch.scratch,
-            b.position.columns_mut(lanes.clone()),
-            b.normal.columns_mut(lanes.clone()),
-            [
-                b.ambient.columns_mut(lanes.clone()),
-                b.diffuse.columns_mut(lanes.clone()),
-                b.specular.columns_mut(lanes.clone()),
-                batch.emissive.columns_mut(lanes),
-            ],
-        );
+        interpolate_gouraud_run(&run, lanes, b, &mut batch.emissive);
         b.len += count;
         batch.runs.push((x0, py, count as u32));
     }
@@ -366,41 +355,35 @@ struct GouraudRun {
     sign: f32,
 }
 
-/// The position, normal and four terms of each pixel of a Gouraud run, into columns of its
-/// length: the operations of [`Prepared::unlit_sample`], in SIMD lanes.
+/// The position, normal and four terms of each pixel of a Gouraud run, into `lanes` of `b`
+/// (and `emissive`), in SIMD lanes. (Writing through the two structs, at indices the assert
+/// bounds, is what lets the compiler vectorise: 18 separate output slices would each need a
+/// run-time overlap check.)
 #[multiversion::multiversion(targets(
     "x86_64+avx512f+avx512vl+avx512dq+avx512bw+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
     "x86_64+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
     "x86_64+sse4.2",
     "aarch64+neon",
 ))]
-#[allow(clippy::needless_range_loop)] // `i` is the pixel's offset as well as its column index
 fn interpolate_gouraud_run(
     run: &GouraudRun,
-    out: &mut [[f32; BATCH]; 18],
-    position: [&mut [f32]; 3],
-    normal: [&mut [f32]; 3],
-    terms: [[&mut [f32]; 3]; 4],
+    lanes: std::ops::Range<usize>,
+    b: &mut Lanes<BATCH>,
+    emissive: &mut Soa3<BATCH>,
 ) {
-    // Computed into the columns of one scratch array (which the compiler knows apart, so the
-    // loop vectorises without run-time overlap checks between 18 output slices), then copied.
-    let n = position[0].len().min(BATCH);
+    let (start, n) = (lanes.start, lanes.len());
+    assert!(start + n <= BATCH, "lanes within the batch");
     let [ta, td, ts, te] = run.terms;
     for i in 0..n {
         let (x, y) = ((run.x0 + i as i32) as f32, run.y);
         let inv = 1.0 / run.divisor.at(x, y);
-        let p = run.position.at(x, y) * inv;
-        let nrm = run.normal.at(x, y).normalize_or_zero() * run.sign;
-        let (a, d, s, e) = (ta.at(x, y) * inv, td.at(x, y) * inv, ts.at(x, y) * inv, te.at(x, y) * inv);
-        for (k, v) in [p, nrm, a, d, s, e].into_iter().enumerate() {
-            out[3 * k][i] = v.x;
-            out[3 * k + 1][i] = v.y;
-            out[3 * k + 2][i] = v.z;
-        }
-    }
-    let [t0, t1, t2, t3] = terms;
-    for (column, values) in position.into_iter().chain(normal).chain(t0).chain(t1).chain(t2).chain(t3).zip(out.iter()) {
-        column.copy_from_slice(&values[..n]);
+        let k = start + i;
+        b.position.set(k, run.position.at(x, y) * inv);
+        b.normal.set(k, run.normal.at(x, y).normalize_or_zero() * run.sign);
+        b.ambient.set(k, ta.at(x, y) * inv);
+        b.diffuse.set(k, td.at(x, y) * inv);
+        b.specular.set(k, ts.at(x, y) * inv);
+        emissive.set(k, te.at(x, y) * inv);
     }
 }
 
@@ -421,8 +404,6 @@ pub struct LitBatch {
     emissive: Soa3<BATCH>,
     /// The row runs the lanes came from, in lane order: `(x0, y, count)`.
     runs: Vec<(u32, u32, u32)>,
-    /// Where a Gouraud run is interpolated before it is copied into the lanes.
-    scratch: Box<[[f32; BATCH]; 18]>,
 }
 
 impl Default for LitBatch {
@@ -432,7 +413,6 @@ impl Default for LitBatch {
             lanes: Lanes::default(),
             emissive: Soa3::ZERO,
             runs: Vec::with_capacity(BATCH),
-            scratch: Box::new([[0.0; BATCH]; 18]),
         }
     }
 }
