@@ -177,13 +177,7 @@ impl Prepared<'_> {
             orthographic: self.orthographic,
         };
         let b = &mut batch.lanes;
-        interpolate_run(
-            &run,
-            b.position.columns_mut(lanes.clone()),
-            b.normal.columns_mut(lanes.clone()),
-            b.view.columns_mut(lanes.clone()),
-            b.base_color.columns_mut(lanes.clone()),
-        );
+        interpolate_run(&run, lanes.clone(), b);
         b.specular_color.fill(lanes.clone(), m.specular);
         b.shininess[lanes.clone()].fill(m.shininess);
         b.has_specular[lanes.clone()].fill(m.kind == MaterialKind::Phong);
@@ -279,44 +273,26 @@ struct LitRun {
     "x86_64+sse4.2",
     "aarch64+neon",
 ))]
-fn interpolate_run(
-    run: &LitRun,
-    position: [&mut [f32]; 3],
-    normal: [&mut [f32]; 3],
-    view: [&mut [f32]; 3],
-    base_color: [&mut [f32]; 3],
-) {
+fn interpolate_run(run: &LitRun, lanes: std::ops::Range<usize>, b: &mut Lanes<BATCH>) {
     // The common case (smooth normals, the material colour, a perspective camera) without
     // the work of the others.
     match (run.face_normal, run.material_color, run.orthographic) {
         (None, Some(color), false) => {
-            base_color.into_iter().zip(color.to_array()).for_each(|(c, v)| c.fill(v));
-            interpolate::<true>(run, position, normal, view, None);
+            b.base_color.fill(lanes.clone(), color);
+            interpolate::<true>(run, lanes, b);
         }
-        _ => interpolate::<false>(run, position, normal, view, Some(base_color)),
+        _ => interpolate::<false>(run, lanes, b),
     }
 }
 
 /// [`interpolate_run`]'s loop; `SMOOTH_ONLY`: the run has smooth normals, no vertex colours
-/// (`base_color` is `None`) and a perspective camera.
+/// (the base colour is filled in already) and a perspective camera. It writes through `b` at
+/// indices the assert bounds, which is what lets the compiler vectorise it (separate output
+/// slices would each need a run-time overlap check).
 #[inline(always)]
-fn interpolate<const SMOOTH_ONLY: bool>(
-    run: &LitRun,
-    position: [&mut [f32]; 3],
-    normal: [&mut [f32]; 3],
-    view: [&mut [f32]; 3],
-    base_color: Option<[&mut [f32]; 3]>,
-) {
-    let [px, py, pz] = position;
-    let [nx, ny, nz] = normal;
-    let [vx, vy, vz] = view;
-    let n = px.len();
-    let (py, pz, nx, ny, nz) = (&mut py[..n], &mut pz[..n], &mut nx[..n], &mut ny[..n], &mut nz[..n]);
-    let (vx, vy, vz) = (&mut vx[..n], &mut vy[..n], &mut vz[..n]);
-    let (mut x0, mut y0, mut z0) = ([], [], []);
-    let [cx, cy, cz] = base_color.unwrap_or([&mut x0, &mut y0, &mut z0]);
-    let m = if SMOOTH_ONLY { 0 } else { n };
-    let (cx, cy, cz) = (&mut cx[..m], &mut cy[..m], &mut cz[..m]);
+fn interpolate<const SMOOTH_ONLY: bool>(run: &LitRun, lanes: std::ops::Range<usize>, b: &mut Lanes<BATCH>) {
+    let (start, n) = (lanes.start, lanes.len());
+    assert!(start + n <= BATCH, "lanes within the batch");
     let face = run.face_normal.unwrap_or(Vec3::ZERO);
     let material_color = run.material_color.unwrap_or(Vec3::ZERO);
     let (use_face, use_material, ortho) = (run.face_normal.is_some(), run.material_color.is_some(), run.orthographic);
@@ -327,18 +303,16 @@ fn interpolate<const SMOOTH_ONLY: bool>(
         // The divisor is positive, so the normal's direction needs no division.
         let smooth = run.normal.at(x, y).normalize_or_zero() * run.sign;
         let v = (-p).normalize_or_zero();
-        (px[i], py[i], pz[i]) = (p.x, p.y, p.z);
+        let k = start + i;
+        b.position.set(k, p);
         if SMOOTH_ONLY {
-            (nx[i], ny[i], nz[i]) = (smooth.x, smooth.y, smooth.z);
-            (vx[i], vy[i], vz[i]) = (v.x, v.y, v.z);
+            b.normal.set(k, smooth);
+            b.view.set(k, v);
         } else {
             let color = run.color.at(x, y) * inv;
-            let nrm = if use_face { face } else { smooth };
-            let v = if ortho { Vec3::Z } else { v };
-            let c = if use_material { material_color } else { color };
-            (nx[i], ny[i], nz[i]) = (nrm.x, nrm.y, nrm.z);
-            (vx[i], vy[i], vz[i]) = (v.x, v.y, v.z);
-            (cx[i], cy[i], cz[i]) = (c.x, c.y, c.z);
+            b.normal.set(k, if use_face { face } else { smooth });
+            b.view.set(k, if ortho { Vec3::Z } else { v });
+            b.base_color.set(k, if use_material { material_color } else { color });
         }
     }
 }

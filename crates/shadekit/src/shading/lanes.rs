@@ -36,12 +36,6 @@ impl<const N: usize> Soa3<N> {
         Vec3::new(self.x[i], self.y[i], self.z[i])
     }
 
-    /// The three columns over lanes `r`.
-    #[inline]
-    pub fn columns_mut(&mut self, r: std::ops::Range<usize>) -> [&mut [f32]; 3] {
-        [&mut self.x[r.clone()], &mut self.y[r.clone()], &mut self.z[r]]
-    }
-
     /// Sets lanes `r` to `v`.
     #[inline]
     pub fn fill(&mut self, r: std::ops::Range<usize>, v: Vec3) {
