@@ -57,3 +57,45 @@ fn rendering_into_a_used_frame_gives_the_bytes_of_a_fresh_render() {
         assert!(frame == renderer.render(), "render_into differs from render");
     }
 }
+
+#[test]
+fn tiles_without_triangles_show_the_background_in_every_layer() {
+    use glam::{DMat4, DVec3, Vec3};
+    use shadekit::geometry::Mesh;
+    use shadekit::scene::*;
+    // A small triangle in the middle of a 300×300 image: most of the 25 tiles are empty.
+    let mut s = Scene::new();
+    s.size = [300, 300];
+    s.background = Vec3::new(0.2, 0.4, 0.6);
+    s.camera = Some(Camera {
+        projection: Projection::Orthographic {
+            left: -1.0,
+            right: 1.0,
+            top: 1.0,
+            bottom: -1.0,
+            near: 0.1,
+            far: 10.0,
+            zoom: 1.0,
+        },
+        world: look_at_matrix(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::Y),
+    });
+    s.materials.push(Material::new(MaterialKind::Basic));
+    s.geometries.push(Mesh {
+        positions: vec![Vec3::new(-0.1, -0.1, 0.0), Vec3::new(0.1, -0.1, 0.0), Vec3::new(0.0, 0.1, 0.0)],
+        indices: vec![0, 1, 2],
+        ..Default::default()
+    });
+    s.objects.push(Node::mesh(0, 0, DMat4::IDENTITY));
+    let frame = render(&s, &RenderOptions { float_layers: true, ..Default::default() }).unwrap();
+    let linear = shadekit::color::srgb_to_linear_rgb(s.background);
+    let rgb = &frame.float_layers[0];
+    assert_eq!(rgb.name, "rgb");
+    let corner_pixels = [(0, 0), (299, 0), (0, 299), (299, 299), (10, 150), (290, 150)];
+    for (x, y) in corner_pixels {
+        let i = (y * 300 + x) as usize;
+        assert_eq!(frame.color[i * 3..i * 3 + 3], [51, 102, 153], "colour at ({x}, {y})");
+        assert_eq!(rgb.data[i * 3..i * 3 + 3], linear.to_array(), "rgb layer at ({x}, {y})");
+    }
+    let centre = (150 * 300 + 150) * 3;
+    assert_eq!(frame.color[centre..centre + 3], [255, 255, 255], "the triangle is drawn");
+}

@@ -282,15 +282,28 @@ impl<'s> Renderer<'s> {
     ) {
         let TileScratch { batch, slot_of, bytes } = scratch;
         let p = &self.prepared;
-        let vis = TileVisibility::rasterize(&pass.triangles, list, rect);
         let stride = p.width as usize;
         let background_linear = p.background_linear();
         let background_row = &scratch_background_row(p.background_bytes());
+        let width = (rect[2] - rect[0] + 1) as usize;
+        if list.is_empty() {
+            // Nothing to rasterize: the background, row by row.
+            for py in rect[1]..=rect[3] {
+                let at = (py - band.y0) as usize * stride + rect[0] as usize;
+                band.color[at * 3..(at + width) * 3].copy_from_slice(&background_row[..width * 3]);
+                if let Some(rgb) = band.floats.first_mut() {
+                    for c in rgb[at * 3..(at + width) * 3].chunks_exact_mut(3) {
+                        c.copy_from_slice(&background_linear.to_array());
+                    }
+                }
+            }
+            return;
+        }
+        let vis = TileVisibility::rasterize(&pass.triangles, list, rect);
         // The shading set-up of each visible triangle, made when its first pixel comes.
         let mut shaders: Vec<pixel::TriangleShader> = Vec::new();
         slot_of.clear();
         slot_of.resize(list.len(), NO_SLOT);
-        let width = (rect[2] - rect[0] + 1) as usize;
         for (py, row) in (rect[1]..).zip(vis.triangle.chunks_exact(width)) {
             // Runs of pixels of one triangle (or of none) along the row.
             let mut x = 0;
