@@ -8,6 +8,7 @@
 //! benchmarks.
 
 use super::setup::RasterTriangle;
+use rayon::prelude::*;
 
 /// Triangles addressed by `u32` ids that increase in submission order.
 pub trait TriangleList {
@@ -79,9 +80,7 @@ impl Chunked {
     /// The chunks back, emptied but with their allocations, for the next frame's set-up.
     pub fn into_empty_chunks(self) -> Vec<Vec<RasterTriangle>> {
         let mut chunks = self.chunks;
-        for c in &mut chunks {
-            c.clear();
-        }
+        chunks.par_iter_mut().for_each(Vec::clear);
         chunks
     }
 
