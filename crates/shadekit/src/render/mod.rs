@@ -77,11 +77,13 @@ enum BandPixels<'f> {
     Gray16(&'f mut [u16]),
 }
 
-/// What a band's tiles reuse: the lit-pixel batch and the map from a tile's triangles to
-/// their shading set-ups.
+/// What a band's tiles reuse: the lit-pixel batch, the shading set-ups of a tile's visible
+/// triangles and the map from its triangles to them.
 #[derive(Default)]
-struct TileScratch {
+struct TileScratch<'a> {
     batch: Box<pixel::LitBatch>,
+    /// The set-up of each visible triangle of the tile, made when its first pixel comes.
+    shaders: Vec<pixel::TriangleShader<'a>>,
     /// Per position in the tile's list, the index of its set-up, or [`NO_SLOT`].
     slot_of: Vec<u32>,
     /// The batch's encoded colours.
@@ -271,16 +273,16 @@ impl<'s> Renderer<'s> {
     }
 
     /// Rasterizes, shades and resolves one tile into its band of the frame.
-    fn render_tile(
-        &self,
-        pass: &geometry_pass::GeometryPass,
+    fn render_tile<'a>(
+        &'a self,
+        pass: &'a geometry_pass::GeometryPass,
         list: &[u32],
         rect: [u32; 4],
         band: &mut Band,
-        scratch: &mut TileScratch,
+        scratch: &mut TileScratch<'a>,
         non_finite: &mut Vec<(u32, u32)>,
     ) {
-        let TileScratch { batch, slot_of, bytes } = scratch;
+        let TileScratch { batch, slot_of, bytes, shaders } = scratch;
         let p = &self.prepared;
         let stride = p.width as usize;
         let background_linear = p.background_linear();
@@ -300,8 +302,7 @@ impl<'s> Renderer<'s> {
             return;
         }
         let vis = TileVisibility::rasterize(&pass.triangles, list, rect);
-        // The shading set-up of each visible triangle, made when its first pixel comes.
-        let mut shaders: Vec<pixel::TriangleShader> = Vec::new();
+        shaders.clear();
         slot_of.clear();
         slot_of.resize(list.len(), NO_SLOT);
         for (py, row) in (rect[1]..).zip(vis.triangle.chunks_exact(width)) {
