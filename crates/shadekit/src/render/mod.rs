@@ -3,8 +3,9 @@
 //! [`Renderer::new`] does the per-scene work once (draw list, view-space lights, materials in
 //! the model's colour space); [`Renderer::render`] runs a frame: the geometry pass (vertex,
 //! clip, setup), binning, then bands of tiles in parallel — visibility, shading of each
-//! visible pixel, resolve — each band writing its own rows of the frame, so the result does not
-//! depend on which thread rendered what.
+//! visible pixel (in batches of SIMD lanes), resolve — each band writing its own rows of the
+//! frame, so the result does not depend on which thread rendered what.
+//! [`Renderer::render_into`] renders into an earlier frame's buffers.
 
 mod auto_camera;
 mod geometry_pass;

@@ -1,4 +1,4 @@
-//! Shading one visible pixel: interpolate what its triangle carries and evaluate the model.
+//! Shading the visible pixels: interpolate what their triangle carries and evaluate the model.
 //!
 //! flat = the face normal (textbook: the colour computed once per face); Gouraud = the vertex
 //! components, interpolated perspective-correctly; Phong = the interpolated, renormalised
@@ -9,6 +9,12 @@
 //! perspective-correct value is their quotient. A [`TriangleShader`] sets the planes up once
 //! per triangle (relative to the triangle's first pixel, to keep f32 precision); each pixel
 //! then costs a few multiply-adds and one division.
+//!
+//! Pixels that are lit per pixel (Phong, threejs flat) and Gouraud pixels go through a
+//! [`LitBatch`]: a row run of one triangle at a time is interpolated into its SIMD lanes, and
+//! a full batch of 64 is lit (`shading::lanes`) and encoded at once. Unlit and textbook-flat
+//! pixels are finished one at a time ([`Prepared::unlit_sample`]). Either way each pixel gets
+//! the same operations, so its bytes do not depend on the batch it was in.
 
 use super::geometry_pass::{FaceData, GeometryPass};
 use super::prepare::{Draw, Mode, Prepared};
