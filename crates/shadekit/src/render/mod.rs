@@ -284,6 +284,8 @@ impl<'s> Renderer<'s> {
         non_finite: &mut Vec<(u32, u32)>,
     ) {
         let TileScratch { batch, slot_of, bytes, shaders } = scratch;
+        // Whether anything reads a sample's position and normal besides lighting.
+        let geometry = !self.options.aovs.is_empty() || !band.floats.is_empty();
         let p = &self.prepared;
         let stride = p.width as usize;
         let background_linear = p.background_linear();
@@ -347,7 +349,7 @@ impl<'s> Renderer<'s> {
                         match kind {
                             pixel::BatchKind::Lit => p.gather_lit_run(shader, py, x0 + done as u32, take, batch),
                             pixel::BatchKind::Gouraud => {
-                                p.gather_gouraud_run(shader, py, x0 + done as u32, take, batch)
+                                p.gather_gouraud_run(shader, py, x0 + done as u32, take, geometry, batch)
                             }
                         }
                         done += take;

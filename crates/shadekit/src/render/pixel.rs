@@ -197,8 +197,17 @@ impl Prepared<'_> {
 
     /// Interpolates the pixels `x0 .. x0 + count` of row `py` of a Gouraud triangle (the lit
     /// terms of its vertices) into the lanes of `batch` ([`BatchKind::Gouraud`]), which must
-    /// have room for them; as [`Self::gather_lit_run`], branch-free per pixel.
-    pub fn gather_gouraud_run(&self, s: &TriangleShader, py: u32, x0: u32, count: usize, batch: &mut LitBatch) {
+    /// have room for them; as [`Self::gather_lit_run`], branch-free per pixel. `geometry`: also
+    /// the position and normal, which only the AOVs and float layers read.
+    pub fn gather_gouraud_run(
+        &self,
+        s: &TriangleShader,
+        py: u32,
+        x0: u32,
+        count: usize,
+        geometry: bool,
+        batch: &mut LitBatch,
+    ) {
         let start = batch.lanes.len;
         let lanes = start..start + count;
         assert!(lanes.end <= BATCH, "the caller splits runs to fit the batch");
@@ -214,7 +223,7 @@ impl Prepared<'_> {
             sign: if s.back_facing { -1.0 } else { 1.0 },
         };
         let b = &mut batch.lanes;
-        interpolate_gouraud_run(&run, lanes, b, &mut batch.emissive);
+        interpolate_gouraud_run(&run, lanes, geometry, b, &mut batch.emissive);
         b.len += count;
         batch.runs.push((x0, py, count as u32));
     }
@@ -335,8 +344,8 @@ struct GouraudRun {
     sign: f32,
 }
 
-/// The position, normal and four terms of each pixel of a Gouraud run, into `lanes` of `b`
-/// (and `emissive`), in SIMD lanes. (Writing through the two structs, at indices the assert
+/// The four terms (and with `geometry` the position and normal) of each pixel of a Gouraud
+/// run, into `lanes` of `b` (and `emissive`), in SIMD lanes. (Writing through the two structs, at indices the assert
 /// bounds, is what lets the compiler vectorise: 18 separate output slices would each need a
 /// run-time overlap check.)
 #[multiversion::multiversion(targets(
@@ -346,6 +355,21 @@ struct GouraudRun {
     "aarch64+neon",
 ))]
 fn interpolate_gouraud_run(
+    run: &GouraudRun,
+    lanes: std::ops::Range<usize>,
+    geometry: bool,
+    b: &mut Lanes<BATCH>,
+    emissive: &mut Soa3<BATCH>,
+) {
+    if geometry {
+        interpolate_gouraud::<true>(run, lanes, b, emissive)
+    } else {
+        interpolate_gouraud::<false>(run, lanes, b, emissive)
+    }
+}
+
+#[inline(always)]
+fn interpolate_gouraud<const GEOMETRY: bool>(
     run: &GouraudRun,
     lanes: std::ops::Range<usize>,
     b: &mut Lanes<BATCH>,
@@ -358,8 +382,10 @@ fn interpolate_gouraud_run(
         let (x, y) = ((run.x0 + i as i32) as f32, run.y);
         let inv = 1.0 / run.divisor.at(x, y);
         let k = start + i;
-        b.position.set(k, run.position.at(x, y) * inv);
-        b.normal.set(k, run.normal.at(x, y).normalize_or_zero() * run.sign);
+        if GEOMETRY {
+            b.position.set(k, run.position.at(x, y) * inv);
+            b.normal.set(k, run.normal.at(x, y).normalize_or_zero() * run.sign);
+        }
         b.ambient.set(k, ta.at(x, y) * inv);
         b.diffuse.set(k, td.at(x, y) * inv);
         b.specular.set(k, ts.at(x, y) * inv);
