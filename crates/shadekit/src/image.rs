@@ -126,12 +126,11 @@ impl Frame {
                         AnyChannel::new(*name, FlatSamples::F32(samples))
                     })
                     .collect::<SmallVec<_>>();
-                Layer::new(
-                    size,
-                    LayerAttributes::named(layer.name),
-                    Encoding::FAST_LOSSLESS,
-                    AnyChannels::sort(channels),
-                )
+                // Blocks in increasing line order: compressed in parallel, but written in a fixed
+                // order, so the same frame gives the same file bytes (unspecified order writes
+                // them as the threads finish).
+                let encoding = Encoding { line_order: LineOrder::Increasing, ..Encoding::FAST_LOSSLESS };
+                Layer::new(size, LayerAttributes::named(layer.name), encoding, AnyChannels::sort(channels))
             })
             .collect();
         let image = Image::from_layers(ImageAttributes::new(IntegerBounds::from_dimensions(size)), layers);

@@ -99,3 +99,22 @@ fn tiles_without_triangles_show_the_background_in_every_layer() {
     let centre = (150 * 300 + 150) * 3;
     assert_eq!(frame.color[centre..centre + 3], [255, 255, 255], "the triangle is drawn");
 }
+
+#[test]
+fn the_exr_file_is_the_same_bytes_every_time() {
+    // The blocks are compressed in parallel; they must still be written in a fixed order.
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let scene = load(&repo.join("examples/scenes/demo.json"), &Limits::default()).unwrap();
+    let frame = render(&scene, &RenderOptions { float_layers: true, ..Default::default() }).unwrap();
+    let dir = std::env::temp_dir().join(format!("shadekit-exr-bytes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let files: Vec<Vec<u8>> = (0..4)
+        .map(|i| {
+            let path = dir.join(format!("{i}.exr"));
+            frame.write_exr(&path).unwrap();
+            std::fs::read(&path).unwrap()
+        })
+        .collect();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(files.windows(2).all(|w| w[0] == w[1]), "the EXR bytes differ between writes");
+}
