@@ -18,11 +18,13 @@ pub fn srgb_to_linear(c: f32) -> f32 {
 }
 
 /// sRGB OETF (encode), as three.js's shader `sRGBTransferOETF`: not clamped, exponent 0.41666.
+/// The power is the shading models' own ([`crate::shading::transcendental::pow`]), not libm's,
+/// so the byte table built from this is the same on every CPU.
 pub fn linear_to_srgb(c: f32) -> f32 {
     if c <= 0.0031308 {
         c * 12.92
     } else {
-        1.055 * c.powf(0.41666) - 0.055
+        1.055 * crate::shading::transcendental::pow(c, 0.41666) - 0.055
     }
 }
 
