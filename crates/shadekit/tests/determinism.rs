@@ -2,6 +2,8 @@
 //! every AOV and the float layers. The work split (tiles, draws) and merge order are fixed, so
 //! the thread count can only change timing.
 
+mod common;
+
 use shadekit::image::Aov;
 use shadekit::io::{load, Limits};
 use shadekit::render::{render, RenderOptions, Renderer};
@@ -60,25 +62,14 @@ fn rendering_into_a_used_frame_gives_the_bytes_of_a_fresh_render() {
 
 #[test]
 fn tiles_without_triangles_show_the_background_in_every_layer() {
-    use glam::{DMat4, DVec3, Vec3};
+    use glam::{DMat4, Vec3};
     use shadekit::geometry::Mesh;
     use shadekit::scene::*;
     // A small triangle in the middle of a 300×300 image: most of the 25 tiles are empty.
     let mut s = Scene::new();
     s.size = [300, 300];
     s.background = Vec3::new(0.2, 0.4, 0.6);
-    s.camera = Some(Camera {
-        projection: Projection::Orthographic {
-            left: -1.0,
-            right: 1.0,
-            top: 1.0,
-            bottom: -1.0,
-            near: 0.1,
-            far: 10.0,
-            zoom: 1.0,
-        },
-        world: look_at_matrix(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::Y),
-    });
+    s.camera = Some(common::front_orthographic_camera());
     s.materials.push(Material::new(MaterialKind::Basic));
     s.geometries.push(Mesh {
         positions: vec![Vec3::new(-0.1, -0.1, 0.0), Vec3::new(0.1, -0.1, 0.0), Vec3::new(0.0, 0.1, 0.0)],

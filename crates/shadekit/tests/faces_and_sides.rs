@@ -3,6 +3,8 @@
 //! `double` draws both; a mirrored object (negative determinant) keeps its outside outside.
 //! Also: a non-finite shaded value is written black and counted, never written as garbage.
 
+mod common;
+
 use glam::{DMat4, DVec3, Vec3};
 use shadekit::geometry::{Mesh, SphereGeometry};
 use shadekit::image::Aov;
@@ -75,18 +77,7 @@ fn a_point_light_on_a_vertex_gives_non_finite_pixels_written_black_and_counted()
     let mut s = Scene::new();
     s.model = LightingModel::Textbook;
     s.size = [32, 32];
-    s.camera = Some(Camera {
-        projection: Projection::Orthographic {
-            left: -1.0,
-            right: 1.0,
-            top: 1.0,
-            bottom: -1.0,
-            near: 0.1,
-            far: 10.0,
-            zoom: 1.0,
-        },
-        world: look_at_matrix(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::Y),
-    });
+    s.camera = Some(common::front_orthographic_camera());
     // The light sits exactly on vertex 0: L = 0/0 there, and Gouraud spreads it over the face.
     s.lights.push(Light {
         color: Vec3::ONE,

@@ -3,6 +3,8 @@
 //! tie rule (the later draw wins) across a chunk boundary, and scenes with more draws than a
 //! chunk-per-draw split could number.
 
+mod common;
+
 use glam::{DMat4, DVec3, Vec3};
 use shadekit::geometry::Mesh;
 use shadekit::render::{render, RenderOptions};
@@ -17,18 +19,7 @@ fn unlit(color: Vec3) -> Material {
 fn scene_with(geometry: Mesh, materials: Vec<Material>, nodes: Vec<Node>) -> Scene {
     let mut s = Scene::new();
     s.size = [32, 32];
-    s.camera = Some(Camera {
-        projection: Projection::Orthographic {
-            left: -1.0,
-            right: 1.0,
-            top: 1.0,
-            bottom: -1.0,
-            near: 0.1,
-            far: 10.0,
-            zoom: 1.0,
-        },
-        world: look_at_matrix(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::Y),
-    });
+    s.camera = Some(common::front_orthographic_camera());
     s.geometries.push(geometry);
     s.materials = materials;
     s.objects = nodes;

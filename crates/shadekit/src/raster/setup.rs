@@ -175,16 +175,15 @@ pub fn setup_triangle(
         ClipVertex { position: clip[1], bary: Vec3::Y },
         ClipVertex { position: clip[2], bary: Vec3::Z },
     ];
-    let (poly, len) = match clip_triangle(clip) {
+    let (poly, len, clipped) = match clip_triangle(clip) {
         Clipped::Rejected => return,
         Clipped::Inside => {
             let mut p = [originals[0]; 9];
             p[..3].copy_from_slice(&originals);
-            (p, 3)
+            (p, 3, false)
         }
-        Clipped::Polygon(p) => (p.vertices, p.len),
+        Clipped::Polygon(p) => (p.vertices, p.len, true),
     };
-    let clipped = !(len == 3 && poly[..3] == originals);
     let mut sv = [viewport.project(&poly[0]); 9];
     for i in 1..len {
         sv[i] = viewport.project(&poly[i]);

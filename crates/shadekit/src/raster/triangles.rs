@@ -52,7 +52,6 @@ pub const MAX_CHUNKS: usize = (1 << (32 - INDEX_BITS)) - 1;
 #[derive(Debug, Default)]
 pub struct Chunked {
     chunks: Vec<Vec<RasterTriangle>>,
-    len: usize,
 }
 
 impl Chunked {
@@ -61,16 +60,15 @@ impl Chunked {
     pub fn new(chunks: Vec<Vec<RasterTriangle>>) -> Chunked {
         assert!(chunks.len() <= MAX_CHUNKS, "{} set-up chunks", chunks.len());
         assert!(chunks.iter().all(|c| c.len() <= MAX_CHUNK_LEN), "a set-up chunk is too long");
-        let len = chunks.iter().map(Vec::len).sum();
-        Chunked { chunks, len }
+        Chunked { chunks }
     }
 
     pub fn len(&self) -> usize {
-        self.len
+        self.chunks.iter().map(Vec::len).sum()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.len == 0
+        self.chunks.iter().all(Vec::is_empty)
     }
 
     pub fn chunks(&self) -> &[Vec<RasterTriangle>] {

@@ -285,22 +285,26 @@ impl<'s> Renderer<'s> {
     ) {
         let TileScratch { batch, slot_of, bytes, shaders } = scratch;
         // Whether anything reads a sample's position and normal besides lighting.
-        let geometry = !self.options.aovs.is_empty() || !band.floats.is_empty();
+        let geometry = !self.colour_only(band);
         let p = &self.prepared;
         let stride = p.width as usize;
         let background_linear = p.background_linear();
         let background_row = &scratch_background_row(p.background_bytes());
         let width = (rect[2] - rect[0] + 1) as usize;
+        // The background over `count` pixels from band index `at`, in the colour image and the
+        // float layer "rgb".
+        let fill_background = |band: &mut Band, at: usize, count: usize| {
+            band.color[at * 3..(at + count) * 3].copy_from_slice(&background_row[..count * 3]);
+            if let Some(rgb) = band.floats.first_mut() {
+                for c in rgb[at * 3..(at + count) * 3].chunks_exact_mut(3) {
+                    c.copy_from_slice(&background_linear.to_array());
+                }
+            }
+        };
         if list.is_empty() {
             // Nothing to rasterize: the background, row by row.
             for py in rect[1]..=rect[3] {
-                let at = (py - band.y0) as usize * stride + rect[0] as usize;
-                band.color[at * 3..(at + width) * 3].copy_from_slice(&background_row[..width * 3]);
-                if let Some(rgb) = band.floats.first_mut() {
-                    for c in rgb[at * 3..(at + width) * 3].chunks_exact_mut(3) {
-                        c.copy_from_slice(&background_linear.to_array());
-                    }
-                }
+                fill_background(band, (py - band.y0) as usize * stride + rect[0] as usize, width);
             }
             return;
         }
@@ -317,13 +321,7 @@ impl<'s> Renderer<'s> {
                 let x0 = rect[0] + x as u32;
                 x += run;
                 if id == NO_TRIANGLE {
-                    let at = (py - band.y0) as usize * stride + x0 as usize;
-                    band.color[at * 3..(at + run) * 3].copy_from_slice(&background_row[..run * 3]);
-                    if let Some(rgb) = band.floats.first_mut() {
-                        for c in rgb[at * 3..(at + run) * 3].chunks_exact_mut(3) {
-                            c.copy_from_slice(&background_linear.to_array());
-                        }
-                    }
+                    fill_background(band, (py - band.y0) as usize * stride + x0 as usize, run);
                     continue;
                 }
                 let slot = &mut slot_of[id as usize];
@@ -368,6 +366,11 @@ impl<'s> Renderer<'s> {
         self.write_lit_batch(batch, bytes, band, non_finite);
     }
 
+    /// Whether the frame has only the colour image (no AOV, no float layer).
+    fn colour_only(&self, band: &Band) -> bool {
+        self.options.aovs.is_empty() && band.floats.is_empty()
+    }
+
     /// Lights the batch's pixels, resolves them into the band and empties the batch.
     fn write_lit_batch(
         &self,
@@ -382,8 +385,8 @@ impl<'s> Renderer<'s> {
         let p = &self.prepared;
         p.light_batch(batch);
         let stride = p.width as usize;
-        if self.options.aovs.is_empty() && band.floats.is_empty() {
-            // Only the colour: no sample to build.
+        if self.colour_only(band) {
+            // No sample to build.
             p.encode_lanes(batch, bytes);
             let bytes = &*bytes;
             for (first, x0, y, count) in batch.runs() {

@@ -22,7 +22,7 @@ use crate::raster::setup::RasterTriangle;
 use crate::raster::triangles::TriangleList;
 use crate::raster::SUBPIXEL_ONE;
 use crate::scene::{LightingModel, MaterialKind};
-use crate::shading::lanes::{shade_lanes, Lanes, Soa3, BATCH};
+use crate::shading::lanes::{shade_lanes, simd_dispatch, Lanes, Soa3, BATCH};
 use crate::shading::{Components, SurfaceMaterial};
 use glam::Vec3;
 
@@ -279,24 +279,20 @@ struct LitRun {
     orthographic: bool,
 }
 
-/// The position, normal, view vector and base colour of each pixel of a run, into columns of
-/// its length. Branch-free per pixel (the choices are selects), so it runs in SIMD lanes with
-/// the same operations, hence bits, as pixel by pixel.
-#[multiversion::multiversion(targets(
-    "x86_64+avx512f+avx512vl+avx512dq+avx512bw+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
-    "x86_64+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
-    "x86_64+sse4.2",
-    "aarch64+neon",
-))]
-fn interpolate_run(run: &LitRun, lanes: std::ops::Range<usize>, b: &mut Lanes<BATCH>) {
-    // The common case (smooth normals, the material colour, a perspective camera) without
-    // the work of the others.
-    match (run.face_normal, run.material_color, run.orthographic) {
-        (None, Some(color), false) => {
-            b.base_color.fill(lanes.clone(), color);
-            interpolate::<true>(run, lanes, b);
+simd_dispatch! {
+    /// The position, normal, view vector and base colour of each pixel of a run, into `lanes`
+    /// of `b`. Branch-free per pixel (the choices are selects), so it runs in SIMD lanes with
+    /// the same operations, hence bits, as pixel by pixel.
+    fn interpolate_run(run: &LitRun, lanes: std::ops::Range<usize>, b: &mut Lanes<BATCH>) {
+        // The common case (smooth normals, the material colour, a perspective camera) without
+        // the work of the others.
+        match (run.face_normal, run.material_color, run.orthographic) {
+            (None, Some(color), false) => {
+                b.base_color.fill(lanes.clone(), color);
+                interpolate::<true>(run, lanes, b);
+            }
+            _ => interpolate::<false>(run, lanes, b),
         }
-        _ => interpolate::<false>(run, lanes, b),
     }
 }
 
@@ -344,27 +340,23 @@ struct GouraudRun {
     sign: f32,
 }
 
-/// The four terms (and with `geometry` the position and normal) of each pixel of a Gouraud
-/// run, into `lanes` of `b` (and `emissive`), in SIMD lanes. (Writing through the two structs, at indices the assert
-/// bounds, is what lets the compiler vectorise: 18 separate output slices would each need a
-/// run-time overlap check.)
-#[multiversion::multiversion(targets(
-    "x86_64+avx512f+avx512vl+avx512dq+avx512bw+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
-    "x86_64+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
-    "x86_64+sse4.2",
-    "aarch64+neon",
-))]
-fn interpolate_gouraud_run(
-    run: &GouraudRun,
-    lanes: std::ops::Range<usize>,
-    geometry: bool,
-    b: &mut Lanes<BATCH>,
-    emissive: &mut Soa3<BATCH>,
-) {
-    if geometry {
-        interpolate_gouraud::<true>(run, lanes, b, emissive)
-    } else {
-        interpolate_gouraud::<false>(run, lanes, b, emissive)
+simd_dispatch! {
+    /// The four terms (and with `geometry` the position and normal) of each pixel of a Gouraud
+    /// run, into `lanes` of `b` (and `emissive`), in SIMD lanes. (Writing through the two
+    /// structs, at indices the assert bounds, is what lets the compiler vectorise: 18 separate
+    /// output slices would each need a run-time overlap check.)
+    fn interpolate_gouraud_run(
+        run: &GouraudRun,
+        lanes: std::ops::Range<usize>,
+        geometry: bool,
+        b: &mut Lanes<BATCH>,
+        emissive: &mut Soa3<BATCH>,
+    ) {
+        if geometry {
+            interpolate_gouraud::<true>(run, lanes, b, emissive)
+        } else {
+            interpolate_gouraud::<false>(run, lanes, b, emissive)
+        }
     }
 }
 

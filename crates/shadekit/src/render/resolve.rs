@@ -10,7 +10,7 @@ use super::prepare::Prepared;
 use crate::color::{quantize_u8, SrgbBytes};
 use crate::image::Aov;
 use crate::scene::{LightingModel, ToneMapping};
-use crate::shading::lanes::BATCH;
+use crate::shading::lanes::{simd_dispatch, BATCH};
 use crate::shading::tonemap;
 use crate::shading::tonemap::tone_map;
 use glam::Vec3;
@@ -47,13 +47,17 @@ impl Prepared<'_> {
     /// sRGB-encodes the tone-mapped value (through the exact byte table) and clips.
     #[inline]
     pub fn output_bytes(&self, linear: Vec3) -> [u8; 3] {
-        let m = self.mapped(linear);
-        match self.model {
-            LightingModel::Textbook => bytes(m),
-            LightingModel::ThreeJs => {
-                let t = SrgbBytes::get();
-                [t.byte(m.x), t.byte(m.y), t.byte(m.z)]
-            }
+        self.encoding().apply(SrgbBytes::get(), linear)
+    }
+
+    /// The output chain of this frame, decided once.
+    fn encoding(&self) -> Encoding {
+        debug_assert!(self.model == LightingModel::Textbook || tonemap::is_supported(self.tone_mapping));
+        match (self.model, self.tone_mapping) {
+            (LightingModel::Textbook, _) => Encoding::Clip,
+            // prepare refuses the tone mappings tonemap.rs does not implement (none, linear).
+            (LightingModel::ThreeJs, ToneMapping::Linear) => Encoding::LinearSrgb(self.exposure),
+            (LightingModel::ThreeJs, _) => Encoding::Srgb,
         }
     }
 
@@ -89,13 +93,7 @@ impl Prepared<'_> {
     /// The 8-bit colours of a lit batch's lanes into `out` (what [`Self::resolve`] gives each
     /// lane's sample, computed for the whole batch at once).
     pub fn encode_lanes(&self, batch: &LitBatch, out: &mut LaneBytes) {
-        let encoding = match (self.model, self.tone_mapping) {
-            (LightingModel::Textbook, _) => Encoding::Clip,
-            (LightingModel::ThreeJs, ToneMapping::None) => Encoding::Srgb,
-            (LightingModel::ThreeJs, _) => Encoding::LinearSrgb(self.exposure),
-        };
-        debug_assert!(self.model == LightingModel::Textbook || tonemap::is_supported(self.tone_mapping));
-        encode_lanes(batch, encoding, SrgbBytes::get(), out);
+        encode_lanes(batch, self.encoding(), SrgbBytes::get(), out);
     }
 
     /// Background pixels show the background colour exactly (three.js clears to the hex).
@@ -132,7 +130,7 @@ impl LaneBytes {
     }
 }
 
-/// The output chains of [`Prepared::output_bytes`], decided once per batch.
+/// The output chains of [`Prepared::output_bytes`].
 #[derive(Clone, Copy)]
 enum Encoding {
     /// textbook: clip and quantise.
@@ -143,22 +141,29 @@ enum Encoding {
     LinearSrgb(f32),
 }
 
-/// The loop of [`Prepared::encode_lanes`]: the same operations as the pixel-at-a-time chain
-/// (the components' sum in three.js's order, the tone map, the exact byte table), branch-free
-/// per lane.
-#[multiversion::multiversion(targets(
-    "x86_64+avx512f+avx512vl+avx512dq+avx512bw+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
-    "x86_64+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
-    "x86_64+sse4.2",
-    "aarch64+neon",
-))]
-fn encode_lanes(batch: &LitBatch, encoding: Encoding, table: &SrgbBytes, out: &mut LaneBytes) {
-    let srgb = |c: Vec3| [table.byte(c.x), table.byte(c.y), table.byte(c.z)];
-    match encoding {
-        Encoding::Clip => encode_each(batch, out, bytes),
-        Encoding::Srgb => encode_each(batch, out, srgb),
-        Encoding::LinearSrgb(exposure) => {
-            encode_each(batch, out, |c| srgb(tone_map(ToneMapping::Linear, exposure, c).unwrap_or(c)))
+impl Encoding {
+    /// The bytes of a linear value.
+    #[inline(always)]
+    fn apply(self, table: &SrgbBytes, c: Vec3) -> [u8; 3] {
+        let srgb = |c: Vec3| [table.byte(c.x), table.byte(c.y), table.byte(c.z)];
+        match self {
+            Encoding::Clip => bytes(c),
+            Encoding::Srgb => srgb(c),
+            Encoding::LinearSrgb(exposure) => srgb(tone_map(ToneMapping::Linear, exposure, c).unwrap_or(c)),
+        }
+    }
+}
+
+simd_dispatch! {
+    /// The loop of [`Prepared::encode_lanes`]: the same operations as the pixel-at-a-time chain
+    /// (the components' sum in three.js's order, the tone map, the exact byte table), branch-free
+    /// per lane.
+    fn encode_lanes(batch: &LitBatch, encoding: Encoding, table: &SrgbBytes, out: &mut LaneBytes) {
+        // One loop per chain, so the choice is made once and not per lane.
+        match encoding {
+            Encoding::Clip => encode_each(batch, out, |c| Encoding::Clip.apply(table, c)),
+            Encoding::Srgb => encode_each(batch, out, |c| Encoding::Srgb.apply(table, c)),
+            Encoding::LinearSrgb(e) => encode_each(batch, out, |c| Encoding::LinearSrgb(e).apply(table, c)),
         }
     }
 }

@@ -10,7 +10,8 @@
 //! functions are the same kernels with `N = 1`.
 //!
 //! [`shade_lanes`] picks the widest instruction set the CPU has at run time (AVX-512, AVX2,
-//! SSE4.1, else the x86-64 / target baseline); the results are the same bits with each.
+//! SSE4.2 or NEON, else the target's baseline; see `simd_dispatch`); the results are the same
+//! bits with each.
 
 use super::lights::{LightSet, SurfaceMaterial};
 use super::{textbook, threejs, Components, SurfacePoint};
@@ -122,16 +123,6 @@ impl<const N: usize> Lanes<N> {
         i
     }
 
-    #[inline(always)]
-    pub fn point(&self, i: usize) -> SurfacePoint {
-        SurfacePoint {
-            position: self.position.get(i),
-            normal: self.normal.get(i),
-            view: self.view.get(i),
-            base_color: self.base_color.get(i),
-        }
-    }
-
     /// Lane `i`'s result, with `emissive` as the emitted term.
     #[inline]
     pub fn components(&self, i: usize, emissive: Vec3) -> Components {
@@ -144,6 +135,25 @@ impl<const N: usize> Lanes<N> {
     }
 }
 
+/// Compiles the function it wraps once per instruction set the renderer uses — AVX-512, AVX2,
+/// SSE4.2 (x86-64), NEON (aarch64), and the target's baseline — and picks the best one the CPU
+/// has at run time (the `multiversion` crate). Everything the function inlines is compiled for
+/// that set too, so the lane loops inside become that width of SIMD. The target list lives
+/// here only.
+macro_rules! simd_dispatch {
+    ($(#[$attr:meta])* $vis:vis fn $($rest:tt)*) => {
+        $(#[$attr])*
+        #[multiversion::multiversion(targets(
+            "x86_64+avx512f+avx512vl+avx512dq+avx512bw+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
+            "x86_64+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
+            "x86_64+sse4.2",
+            "aarch64+neon",
+        ))]
+        $vis fn $($rest)*
+    };
+}
+pub(crate) use simd_dispatch;
+
 /// Shades every lane with `model` (the kernel compiled for the best instruction set here).
 pub fn shade_lanes(model: LightingModel, lights: &LightSet, lanes: &mut Lanes<BATCH>) {
     match model {
@@ -152,24 +162,16 @@ pub fn shade_lanes(model: LightingModel, lights: &LightSet, lanes: &mut Lanes<BA
     }
 }
 
-#[multiversion::multiversion(targets(
-    "x86_64+avx512f+avx512vl+avx512dq+avx512bw+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
-    "x86_64+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
-    "x86_64+sse4.2",
-    "aarch64+neon",
-))]
-fn threejs_lanes(lights: &LightSet, lanes: &mut Lanes<BATCH>) {
-    threejs::shade_lanes(lights, lanes)
+simd_dispatch! {
+    fn threejs_lanes(lights: &LightSet, lanes: &mut Lanes<BATCH>) {
+        threejs::shade_lanes(lights, lanes)
+    }
 }
 
-#[multiversion::multiversion(targets(
-    "x86_64+avx512f+avx512vl+avx512dq+avx512bw+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
-    "x86_64+avx2+fma+bmi1+bmi2+lzcnt+popcnt+sse4.2",
-    "x86_64+sse4.2",
-    "aarch64+neon",
-))]
-fn textbook_lanes(lights: &LightSet, lanes: &mut Lanes<BATCH>) {
-    textbook::shade_lanes(lights, lanes)
+simd_dispatch! {
+    fn textbook_lanes(lights: &LightSet, lanes: &mut Lanes<BATCH>) {
+        textbook::shade_lanes(lights, lanes)
+    }
 }
 
 /// One point through the `N = 1` kernel of `model`.
