@@ -9,9 +9,9 @@ use glam::{DMat4, DVec3, Mat3, Vec3};
 use shadekit::color::SrgbBytes;
 use shadekit::geometry::{Mesh, SphereGeometry};
 use shadekit::raster::bin::Bins;
-use shadekit::raster::setup::{setup_triangle, Cull, RasterTriangle, Viewport};
+use shadekit::raster::setup::{setup_projected, setup_triangle, Cull, RasterTriangle, Viewport};
 use shadekit::raster::tile::TileVisibility;
-use shadekit::raster::vertex::{transform, VertexOutput};
+use shadekit::raster::vertex::{transform, VertexOutput, VertexTransform};
 use shadekit::render::{RenderOptions, Renderer};
 use shadekit::scene::*;
 use shadekit::shading::lanes::{shade_lanes, Lanes, BATCH};
@@ -59,16 +59,32 @@ fn matrices(s: &Scene) -> (glam::Mat4, glam::Mat4, Mat3) {
 }
 
 fn vertices(mesh: &Mesh, s: &Scene) -> VertexOutput {
-    let (mv, proj, nm) = matrices(s);
-    transform(&mesh.positions, mesh.normals.as_deref(), &mv, &proj, &nm)
+    let mut out = VertexOutput::default();
+    let viewport = Viewport { width: W, height: H };
+    transform(&mesh.positions, mesh.normals.as_deref(), &vertex_transform(s), &viewport, true, &mut out);
+    out
 }
 
-fn triangles(mesh: &Mesh, v: &VertexOutput) -> Vec<RasterTriangle> {
+fn vertex_transform(s: &Scene) -> VertexTransform {
+    let (model_view, projection, normal_matrix) = matrices(s);
+    VertexTransform { model_view, projection, normal_matrix }
+}
+
+/// Set-up as the renderer does it: from the projected vertices, or from recomputed clip-space
+/// positions for a triangle that crosses the clip volume.
+fn triangles(mesh: &Mesh, s: &Scene, v: &VertexOutput) -> Vec<RasterTriangle> {
     let viewport = Viewport { width: W, height: H };
+    let m = vertex_transform(s);
     let mut out = Vec::new();
     for (t, idx) in mesh.indices.chunks_exact(3).enumerate() {
-        let clip = [v.clip[idx[0] as usize], v.clip[idx[1] as usize], v.clip[idx[2] as usize]];
-        setup_triangle(clip, &viewport, Cull::Back, false, 0, t as u32, &mut out);
+        let idx = [idx[0] as usize, idx[1] as usize, idx[2] as usize];
+        let screen = idx.map(|i| &v.screen[i]);
+        if screen.iter().all(|p| p.inside()) {
+            setup_projected(screen, &viewport, Cull::Back, false, 0, t as u32, &mut out);
+        } else {
+            let clip = idx.map(|i| m.clip_position(mesh.positions[i]));
+            setup_triangle(clip, &viewport, Cull::Back, false, 0, t as u32, &mut out);
+        }
     }
     out
 }
@@ -77,10 +93,10 @@ fn stages(c: &mut Criterion) {
     let s = scene();
     let mesh = &s.geometries[0];
     let v = vertices(mesh, &s);
-    let tris = triangles(mesh, &v);
+    let tris = triangles(mesh, &s, &v);
     let bins = Bins::new(&tris, W, H);
     c.bench_function("vertex 125k vertices", |b| b.iter(|| black_box(vertices(mesh, &s))));
-    c.bench_function("setup 250k triangles", |b| b.iter(|| black_box(triangles(mesh, &v))));
+    c.bench_function("setup 250k triangles", |b| b.iter(|| black_box(triangles(mesh, &s, &v))));
     c.bench_function("bin", |b| b.iter(|| black_box(Bins::new(&tris, W, H))));
     c.bench_function("raster all tiles", |b| {
         b.iter(|| {

@@ -61,6 +61,39 @@ fn rendering_into_a_used_frame_gives_the_bytes_of_a_fresh_render() {
 }
 
 #[test]
+fn the_colour_image_does_not_depend_on_the_other_layers_asked_for() {
+    // A colour-only frame keeps no view positions or normals for its Gouraud draws (their
+    // vertex lighting recomputes them) and interpolates none per pixel: the same bytes.
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    for name in ["demo", "shading-modes"] {
+        let scene = load(&repo.join(format!("examples/scenes/{name}.json")), &Limits::default()).unwrap();
+        let colour_only = render(&scene, &RenderOptions::default()).unwrap();
+        for options in [
+            RenderOptions { aovs: Aov::ALL.to_vec(), ..Default::default() },
+            RenderOptions { float_layers: true, ..Default::default() },
+        ] {
+            assert!(render(&scene, &options).unwrap().color == colour_only.color, "{name}");
+        }
+    }
+}
+
+#[test]
+fn frames_that_reuse_the_last_frames_buffers_are_the_same_bytes() {
+    // A renderer reuses each frame's vertex outputs and triangle chunks for the next.
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let scene = load(&repo.join("examples/scenes/demo.json"), &Limits::default()).unwrap();
+    for options in
+        [RenderOptions::default(), RenderOptions { aovs: Aov::ALL.to_vec(), float_layers: true, ..Default::default() }]
+    {
+        let renderer = Renderer::new(&scene, options).unwrap();
+        let first = renderer.render();
+        for _ in 0..3 {
+            assert!(renderer.render() == first);
+        }
+    }
+}
+
+#[test]
 fn tiles_without_triangles_show_the_background_in_every_layer() {
     use glam::{DMat4, Vec3};
     use shadekit::geometry::Mesh;

@@ -11,12 +11,12 @@ use super::triangles::{Chunked, TriangleList};
 use super::TILE_SIZE;
 use rayon::prelude::*;
 
-/// Calls `f(tile index)` for each tile the triangle's pixel bounds touch, row by row.
+/// Calls `f(tile index)` for each tile of the image the triangle's pixel bounds touch, row by row.
 #[inline]
-fn for_each_tile(t: &RasterTriangle, tiles_x: u32, mut f: impl FnMut(usize)) {
+fn for_each_tile(t: &RasterTriangle, tiles_x: u32, tiles_y: u32, mut f: impl FnMut(usize)) {
     let [x0, y0, x1, y1] = t.bounds();
-    for ty in y0 / TILE_SIZE..=y1 / TILE_SIZE {
-        for tx in x0 / TILE_SIZE..=x1 / TILE_SIZE {
+    for ty in y0 / TILE_SIZE..=(y1 / TILE_SIZE).min(tiles_y - 1) {
+        for tx in x0 / TILE_SIZE..=(x1 / TILE_SIZE).min(tiles_x - 1) {
             f((ty * tiles_x + tx) as usize);
         }
     }
@@ -34,7 +34,7 @@ impl Bins {
         let tiles_x = width.div_ceil(TILE_SIZE);
         let tiles_y = height.div_ceil(TILE_SIZE);
         let mut lists = vec![Vec::new(); (tiles_x * tiles_y) as usize];
-        triangles.for_each(|id, t| for_each_tile(t, tiles_x, |tile| lists[tile].push(id)));
+        triangles.for_each(|id, t| for_each_tile(t, tiles_x, tiles_y, |tile| lists[tile].push(id)));
         Bins { tiles_x, tiles_y, lists }
     }
 
@@ -52,7 +52,7 @@ impl Bins {
             .map(|(c, chunk)| {
                 let mut start = vec![0u32; tiles + 1];
                 for t in chunk {
-                    for_each_tile(t, tiles_x, |tile| start[tile + 1] += 1);
+                    for_each_tile(t, tiles_x, tiles_y, |tile| start[tile + 1] += 1);
                 }
                 for tile in 0..tiles {
                     start[tile + 1] += start[tile];
@@ -61,7 +61,7 @@ impl Bins {
                 let mut ids = vec![0u32; start[tiles] as usize];
                 for (i, t) in chunk.iter().enumerate() {
                     let id = Chunked::id(c, i);
-                    for_each_tile(t, tiles_x, |tile| {
+                    for_each_tile(t, tiles_x, tiles_y, |tile| {
                         ids[next[tile] as usize] = id;
                         next[tile] += 1;
                     });

@@ -23,17 +23,17 @@ pub enum Cull {
 
 /// A triangle ready for the tile rasterizer.
 ///
-/// Kept small (88 bytes): a frame holds one per visible piece of every mesh. The barycentric
-/// coordinates of its corners in the original triangle are stored only for pieces of clipped
-/// triangles; an unclipped triangle's corners are the original vertices, possibly with the
-/// last two swapped (see [`RasterTriangle::bary`]).
+/// Kept to one cache line (64 bytes): a frame holds one per visible piece of every mesh. What
+/// is cheap to recompute is not stored (the area and the pixel bounds come from the vertices),
+/// the two flags share a word with the triangle number, and the barycentric coordinates of the
+/// corners in the original triangle are stored only for pieces of clipped triangles; an
+/// unclipped triangle's corners are the original vertices, possibly with the last two swapped
+/// (see [`RasterTriangle::bary`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RasterTriangle {
     /// Vertex positions, fixed point (1/256 px), y down; ordered for positive area.
     pub x: [i32; 3],
     pub y: [i32; 3],
-    /// Twice the signed area in fixed-point units squared; always > 0.
-    pub area: i64,
     /// Window-space depth of each vertex, in [0, 1].
     pub z: [f32; 3],
     /// 1 / w_clip of each vertex (perspective correction).
@@ -41,26 +41,50 @@ pub struct RasterTriangle {
     /// Barycentric coordinates of each vertex in the original triangle, for a piece of a
     /// clipped triangle.
     clipped_bary: Option<Box<[Vec3; 3]>>,
-    /// Inclusive pixel bounds, clamped to the image: `[x0, y0, x1, y1]` (image sides are at
-    /// most 16384).
-    bounds: [u16; 4],
-    /// The original triangle was back-facing (counts after a mirror flip).
-    pub back_facing: bool,
-    /// Unclipped, with the original's second and third vertices swapped (for positive area).
-    swapped: bool,
-    /// Draw index and triangle index within the draw.
+    /// Draw index.
     pub draw: u32,
-    pub triangle: u32,
+    /// The triangle's number within the draw, with [`BACK_FACING`] and [`SWAPPED`] in the top
+    /// bits.
+    triangle_and_flags: u32,
 }
 
+/// The original triangle was back-facing (counts after a mirror flip).
+const BACK_FACING: u32 = 1 << 31;
+/// Unclipped, with the original's second and third vertices swapped (for positive area).
+const SWAPPED: u32 = 1 << 30;
+const TRIANGLE_MASK: u32 = SWAPPED - 1;
+/// The largest triangle number a raster triangle can carry.
+pub const MAX_TRIANGLE_NUMBER: u32 = TRIANGLE_MASK;
+
 const _: () = assert!(crate::image::MAX_IMAGE_SIDE <= u16::MAX as u32 + 1);
-const _: () = assert!(std::mem::size_of::<RasterTriangle>() <= 88);
+const _: () = assert!(std::mem::size_of::<RasterTriangle>() <= 64);
 
 impl RasterTriangle {
-    /// Inclusive pixel bounds, clamped to the image: `[x0, y0, x1, y1]`.
+    /// The triangle's number within its draw.
+    #[inline]
+    pub fn triangle(&self) -> u32 {
+        self.triangle_and_flags & TRIANGLE_MASK
+    }
+
+    /// The original triangle was back-facing (counts after a mirror flip).
+    #[inline]
+    pub fn back_facing(&self) -> bool {
+        self.triangle_and_flags & BACK_FACING != 0
+    }
+
+    /// Twice the signed area in fixed-point units squared; always > 0.
+    #[inline]
+    pub fn area(&self) -> i64 {
+        twice_area([self.x[0], self.y[0]], [self.x[1], self.y[1]], [self.x[2], self.y[2]])
+    }
+
+    /// Inclusive bounds of the pixels whose centres can lie inside: `[x0, y0, x1, y1]`, clamped
+    /// to the image's left and top edges only (set-up stored only triangles whose bounds meet
+    /// the image; callers intersect them with a tile or clamp them to the image).
     #[inline]
     pub fn bounds(&self) -> [u32; 4] {
-        self.bounds.map(u32::from)
+        let [x0, y0, x1, y1] = centre_bounds(self.x, self.y);
+        [x0.max(0) as u32, y0.max(0) as u32, x1 as u32, y1 as u32]
     }
 
     /// Barycentric coordinates of each vertex in the original (unclipped) triangle.
@@ -68,7 +92,7 @@ impl RasterTriangle {
     pub fn bary(&self) -> [Vec3; 3] {
         match &self.clipped_bary {
             Some(b) => **b,
-            None if self.swapped => [Vec3::X, Vec3::Z, Vec3::Y],
+            None if self.triangle_and_flags & SWAPPED != 0 => [Vec3::X, Vec3::Z, Vec3::Y],
             None => [Vec3::X, Vec3::Y, Vec3::Z],
         }
     }
@@ -113,15 +137,31 @@ struct ScreenVertex {
     bary: Vec3,
 }
 
-/// A mesh vertex projected once for all its triangles (see [`project_vertex`]).
-#[derive(Clone, Copy, Debug, Default)]
+/// A mesh vertex projected once for all its triangles (see [`project_vertex`]): 16 bytes, one
+/// per vertex of every draw in a frame.
+#[derive(Clone, Copy, Debug)]
 pub struct ProjectedVertex {
     pub x: i32,
     pub y: i32,
     pub z: f32,
+    /// `1/w`; NaN marks a vertex outside the clip volume, whose other fields are meaningless
+    /// (an inside vertex has a finite `w ≥ 0`, so its `1/w` is never NaN).
     pub inv_w: f32,
+}
+
+impl Default for ProjectedVertex {
+    /// A vertex outside the clip volume.
+    fn default() -> Self {
+        ProjectedVertex { x: 0, y: 0, z: 0.0, inv_w: f32::NAN }
+    }
+}
+
+impl ProjectedVertex {
     /// Inside the clip volume ([`super::clip::is_inside`]): only then is the rest meaningful.
-    pub inside: bool,
+    #[inline]
+    pub fn inside(&self) -> bool {
+        !self.inv_w.is_nan()
+    }
 }
 
 /// Projects a vertex the way set-up projects the corners of an unclipped triangle, so a
@@ -132,7 +172,8 @@ pub fn project_vertex(clip: Vec4, viewport: &Viewport) -> ProjectedVertex {
         return ProjectedVertex::default();
     }
     let v = viewport.project(&ClipVertex { position: clip, bary: Vec3::ZERO });
-    ProjectedVertex { x: v.x, y: v.y, z: v.z, inv_w: v.inv_w, inside: true }
+    debug_assert!(!v.inv_w.is_nan());
+    ProjectedVertex { x: v.x, y: v.y, z: v.z, inv_w: v.inv_w }
 }
 
 impl Viewport {
@@ -192,7 +233,7 @@ pub fn setup_triangle(
 }
 
 /// [`setup_triangle`] for a triangle whose three vertices are all inside the clip volume
-/// (`v[k].inside`), from their [`project_vertex`] results: the same raster triangle.
+/// (`v[k].inside()`), from their [`project_vertex`] results: the same raster triangle.
 #[inline]
 pub fn setup_projected(
     v: [&ProjectedVertex; 3],
@@ -203,7 +244,7 @@ pub fn setup_projected(
     triangle: u32,
     out: &mut Vec<RasterTriangle>,
 ) {
-    debug_assert!(v.iter().all(|p| p.inside));
+    debug_assert!(v.iter().all(|p| p.inside()));
     let bary = [Vec3::X, Vec3::Y, Vec3::Z];
     let sv: [ScreenVertex; 3] =
         std::array::from_fn(|k| ScreenVertex { x: v[k].x, y: v[k].y, z: v[k].z, inv_w: v[k].inv_w, bary: bary[k] });
@@ -227,9 +268,8 @@ fn setup_polygon(
     let len = sv.len();
     // Signed area of the whole polygon decides the facing; fan pieces that disagree after
     // snapping are slivers and are dropped.
-    let twice_area = |a: &ScreenVertex, b: &ScreenVertex, c: &ScreenVertex| {
-        (b.x as i64 - a.x as i64) * (c.y as i64 - a.y as i64) - (b.y as i64 - a.y as i64) * (c.x as i64 - a.x as i64)
-    };
+    let twice_area =
+        |a: &ScreenVertex, b: &ScreenVertex, c: &ScreenVertex| twice_area([a.x, a.y], [b.x, b.y], [c.x, c.y]);
     let total: i64 = (1..len - 1).map(|i| twice_area(&sv[0], &sv[i], &sv[i + 1])).sum();
     if total == 0 {
         return;
@@ -246,52 +286,85 @@ fn setup_polygon(
     }
     for i in 1..len - 1 {
         let (a, mut b, mut c) = (sv[0], sv[i], sv[i + 1]);
-        let mut area = twice_area(&a, &b, &c);
+        let area = twice_area(&a, &b, &c);
         if area == 0 || (area > 0) != (total > 0) {
             continue;
         }
         let swapped = area < 0;
         if swapped {
             std::mem::swap(&mut b, &mut c);
-            area = -area;
         }
-        let Some(bounds) = pixel_bounds(&[a, b, c], viewport) else { continue };
-        out.push(RasterTriangle {
-            x: [a.x, b.x, c.x],
-            y: [a.y, b.y, c.y],
-            area,
+        let (x, y) = ([a.x, b.x, c.x], [a.y, b.y, c.y]);
+        let Some(bounds) = centres_in_image(x, y, viewport) else { continue };
+        debug_assert!(triangle <= TRIANGLE_MASK);
+        let flags = if back_facing { BACK_FACING } else { 0 } | if swapped && !clipped { SWAPPED } else { 0 };
+        let t = RasterTriangle {
+            x,
+            y,
             z: [a.z, b.z, c.z],
             inv_w: [a.inv_w, b.inv_w, c.inv_w],
             clipped_bary: clipped.then(|| Box::new([a.bary, b.bary, c.bary])),
-            bounds: bounds.map(|b| b as u16),
-            back_facing,
-            swapped: swapped && !clipped,
             draw,
-            triangle,
-        });
+            triangle_and_flags: triangle | flags,
+        };
+        // A triangle smaller than a few pixels often covers no pixel centre at all (most of
+        // a million-triangle mesh seen small): testing its few candidates here keeps it out
+        // of the frame's memory, the bins and the tiles.
+        if centre_count(bounds) > SMALL_BOX_CENTRES || t.covers_a_centre(bounds) {
+            out.push(t);
+        }
     }
 }
 
-/// The pixels whose centres can lie inside the triangle, clamped to the image.
-fn pixel_bounds(v: &[ScreenVertex; 3], viewport: &Viewport) -> Option<[u32; 4]> {
-    let min_x = v.iter().map(|p| p.x as i64).min()?;
-    let max_x = v.iter().map(|p| p.x as i64).max()?;
-    let min_y = v.iter().map(|p| p.y as i64).min()?;
-    let max_y = v.iter().map(|p| p.y as i64).max()?;
-    let half = SUBPIXEL_ONE / 2;
-    // Pixel p has its centre at p·256 + 128: the first centre ≥ min is ceil((min − 128)/256).
-    let x0 = (min_x - half).div_euclid(SUBPIXEL_ONE) + i64::from((min_x - half).rem_euclid(SUBPIXEL_ONE) != 0);
-    let y0 = (min_y - half).div_euclid(SUBPIXEL_ONE) + i64::from((min_y - half).rem_euclid(SUBPIXEL_ONE) != 0);
-    let x1 = (max_x - half).div_euclid(SUBPIXEL_ONE);
-    let y1 = (max_y - half).div_euclid(SUBPIXEL_ONE);
-    let x0 = x0.max(0);
-    let y0 = y0.max(0);
-    let x1 = x1.min(viewport.width as i64 - 1);
-    let y1 = y1.min(viewport.height as i64 - 1);
-    if x0 > x1 || y0 > y1 {
-        return None;
+/// Bounding boxes holding at most this many pixel centres are tested centre by centre.
+const SMALL_BOX_CENTRES: i64 = 4;
+
+fn centre_count([x0, y0, x1, y1]: [i64; 4]) -> i64 {
+    (x1 - x0 + 1) * (y1 - y0 + 1)
+}
+
+impl RasterTriangle {
+    /// Whether the triangle covers the centre of a pixel of `bounds` (inclusive): all three
+    /// edge functions there at least their fill-rule bias, the tile rasterizer's test.
+    fn covers_a_centre(&self, [x0, y0, x1, y1]: [i64; 4]) -> bool {
+        let bias = [self.edge_bias(0), self.edge_bias(1), self.edge_bias(2)];
+        (y0..=y1).any(|py| {
+            (x0..=x1).any(|px| {
+                let (cx, cy) = (px * SUBPIXEL_ONE + SUBPIXEL_ONE / 2, py * SUBPIXEL_ONE + SUBPIXEL_ONE / 2);
+                (0..3).all(|k| self.edge(k, cx, cy) >= bias[k])
+            })
+        })
     }
-    Some([x0 as u32, y0 as u32, x1 as u32, y1 as u32])
+}
+
+/// Twice the signed area of triangle (a, b, c), in fixed-point units squared.
+#[inline]
+fn twice_area(a: [i32; 2], b: [i32; 2], c: [i32; 2]) -> i64 {
+    let d = |p: [i32; 2], q: [i32; 2], k: usize| p[k] as i64 - q[k] as i64;
+    d(b, a, 0) * d(c, a, 1) - d(b, a, 1) * d(c, a, 0)
+}
+
+/// The pixels whose centres lie in the triangle's bounding box, `[x0, y0, x1, y1]` inclusive,
+/// not clamped (empty when `x0 > x1` or `y0 > y1`).
+#[inline]
+fn centre_bounds(x: [i32; 3], y: [i32; 3]) -> [i64; 4] {
+    let half = SUBPIXEL_ONE / 2;
+    let lo = |v: [i32; 3]| v[0].min(v[1]).min(v[2]) as i64 - half;
+    let hi = |v: [i32; 3]| v[0].max(v[1]).max(v[2]) as i64 - half;
+    // Pixel p has its centre at p·256 + 128: the first centre ≥ min is ceil((min − 128)/256),
+    // the last ≤ max is floor((max − 128)/256).
+    let first = |m: i64| (m + SUBPIXEL_ONE - 1).div_euclid(SUBPIXEL_ONE);
+    let last = |m: i64| m.div_euclid(SUBPIXEL_ONE);
+    [first(lo(x)), first(lo(y)), last(hi(x)), last(hi(y))]
+}
+
+/// The pixels of the image whose centres lie in the triangle's bounding box, inclusive; `None`
+/// when there are none (then the triangle covers none).
+#[inline]
+fn centres_in_image(x: [i32; 3], y: [i32; 3], viewport: &Viewport) -> Option<[i64; 4]> {
+    let [x0, y0, x1, y1] = centre_bounds(x, y);
+    let clamped = [x0.max(0), y0.max(0), x1.min(viewport.width as i64 - 1), y1.min(viewport.height as i64 - 1)];
+    (clamped[0] <= clamped[2] && clamped[1] <= clamped[3]).then_some(clamped)
 }
 
 #[cfg(test)]
@@ -309,8 +382,8 @@ mod tests {
         let mut out = Vec::new();
         setup_triangle(ccw, &vp, Cull::Back, false, 0, 0, &mut out);
         assert_eq!(out.len(), 1);
-        assert!(!out[0].back_facing);
-        assert!(out[0].area > 0);
+        assert!(!out[0].back_facing());
+        assert!(out[0].area() > 0);
         out.clear();
         setup_triangle(ccw, &vp, Cull::Front, false, 0, 0, &mut out);
         assert!(out.is_empty());
@@ -319,12 +392,33 @@ mod tests {
     }
 
     #[test]
+    fn a_small_triangle_that_covers_no_centre_is_not_kept() {
+        // 4×4 image: pixel centres at 0.5, 1.5, … in NDC units of ½ pixel per 0.25.
+        let vp = Viewport { width: 4, height: 4 };
+        let px = |x: f32, y: f32| Vec4::new(x / 2.0 - 1.0, 1.0 - y / 2.0, 0.0, 1.0);
+        let mut out = Vec::new();
+        // Its box holds the centre (1.5, 1.5), but the triangle passes beside it.
+        setup_triangle([px(1.2, 1.2), px(1.9, 1.2), px(1.9, 1.6)], &vp, Cull::None, false, 0, 0, &mut out);
+        assert!(out.is_empty());
+        // Moved so that it holds the centre: kept.
+        setup_triangle([px(1.2, 1.2), px(2.0, 1.2), px(1.2, 2.0)], &vp, Cull::None, false, 0, 1, &mut out);
+        assert_eq!(out.len(), 1);
+        assert_eq!(out[0].triangle(), 1);
+        assert_eq!(out[0].bounds(), [1, 1, 1, 1]);
+    }
+
+    #[test]
     fn bounds_cover_only_pixel_centres_inside_the_box() {
         let vp = Viewport { width: 16, height: 16 };
-        let s =
-            |p: f32| ScreenVertex { x: (p * 256.0) as i32, y: (p * 256.0) as i32, z: 0.0, inv_w: 1.0, bary: Vec3::X };
+        let s = |p: [f32; 3]| p.map(|c| (c * 256.0) as i32);
         // From 0.5 (a centre) to 2.4: centres 0.5, 1.5 qualify → pixels 0..=1.
-        assert_eq!(pixel_bounds(&[s(0.5), s(2.4), s(1.0)], &vp), Some([0, 0, 1, 1]));
-        assert_eq!(pixel_bounds(&[s(0.6), s(1.4), s(1.0)], &vp), None);
+        assert_eq!(centre_bounds(s([0.5, 2.4, 1.0]), s([0.5, 2.4, 1.0])), [0, 0, 1, 1]);
+        assert_eq!(centres_in_image(s([0.5, 2.4, 1.0]), s([0.5, 2.4, 1.0]), &vp), Some([0, 0, 1, 1]));
+        // Between the centres 0.5 and 1.5: none.
+        assert_eq!(centres_in_image(s([0.6, 1.4, 1.0]), s([0.6, 1.4, 1.0]), &vp), None);
+        // Right of the image's last centre (15.5), or left of its first.
+        assert_eq!(centres_in_image(s([15.6, 16.4, 16.0]), s([1.0, 2.0, 1.5]), &vp), None);
+        assert_eq!(centres_in_image(s([15.5, 16.4, 16.0]), s([1.0, 2.0, 1.5]), &vp), Some([15, 1, 15, 1]));
+        assert_eq!(centres_in_image(s([-2.0, 0.4, -1.0]), s([1.0, 2.0, 1.5]), &vp), None);
     }
 }

@@ -133,7 +133,7 @@ impl TileVisibility {
             let position = position as u32;
             let Some(spans) = Spans::new(t, rect) else { continue };
             // Depth is affine on screen: z = Σ eₖ·zₖ / area, stepped along the row in f64.
-            let inv_area = 1.0 / t.area as f64;
+            let inv_area = 1.0 / t.area() as f64;
             let z = t.z.map(|z| z as f64 * inv_area);
             let dz = spans.step_x[0] as f64 * z[0] + spans.step_x[1] as f64 * z[1] + spans.step_x[2] as f64 * z[2];
             spans.for_each(|py, lo, hi, e| {

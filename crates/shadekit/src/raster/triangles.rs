@@ -131,11 +131,11 @@ mod tests {
         let list = Chunked::new(chunks);
         assert_eq!(list.len(), 3);
         let mut seen = Vec::new();
-        list.for_each(|id, t| seen.push((id, t.triangle)));
+        list.for_each(|id, t| seen.push((id, t.triangle())));
         assert_eq!(seen.iter().map(|s| s.1).collect::<Vec<_>>(), [0, 1, 2]);
         assert!(seen.windows(2).all(|w| w[0].0 < w[1].0));
         for (id, n) in seen {
-            assert_eq!(list.get(id).triangle, n);
+            assert_eq!(list.get(id).triangle(), n);
         }
     }
 }

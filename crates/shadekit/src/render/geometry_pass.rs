@@ -6,11 +6,9 @@
 //! on the number of threads.
 
 use super::prepare::{Draw, Mode, Prepared};
-use crate::raster::setup::{
-    project_vertex, setup_projected, setup_triangle, ProjectedVertex, RasterTriangle, Viewport,
-};
+use crate::raster::setup::{setup_projected, setup_triangle, RasterTriangle, Viewport};
 use crate::raster::triangles::{Chunked, MAX_CHUNK_LEN};
-use crate::raster::vertex::{transform, VertexOutput};
+use crate::raster::vertex::{transform, VertexOutput, VertexTransform};
 use crate::scene::{LightingModel, Side};
 use crate::shading::lanes::{shade_lanes, Lanes, BATCH};
 use crate::shading::{shade, Components, SurfacePoint};
@@ -18,15 +16,26 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 /// Vertex results of one draw.
+#[derive(Default)]
 pub struct DrawVertices {
+    /// For a Gouraud draw of a frame that is only the colour image, `view_position` is empty
+    /// and `view_normal` `None`: no pixel reads them (a frame of a big mesh is 24 bytes per
+    /// vertex smaller for it).
     pub out: VertexOutput,
     /// Per-vertex base colour (material colour ⊙ vertex colour); `None`: the material colour.
     pub base_color: Option<Vec<Vec3>>,
     /// Gouraud: lighting evaluated at each vertex with its normal (front) and negated (back).
-    pub gouraud_front: Option<Vec<Components>>,
-    pub gouraud_back: Option<Vec<Components>>,
-    /// Each vertex projected to the image once, for the triangles that need no clipping.
-    pub screen: Vec<ProjectedVertex>,
+    pub gouraud_front: Option<Vec<VertexLight>>,
+    pub gouraud_back: Option<Vec<VertexLight>>,
+}
+
+/// The lit terms of a Gouraud vertex (the emitted term is the material's, the same at every
+/// vertex, so it is not stored per vertex).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct VertexLight {
+    pub ambient: Vec3,
+    pub diffuse: Vec3,
+    pub specular: Vec3,
 }
 
 /// What flat shading needs of the original triangle.
@@ -41,6 +50,19 @@ pub struct FaceData {
 pub struct GeometryPass {
     pub vertices: Vec<DrawVertices>,
     pub triangles: Chunked,
+}
+
+/// A finished frame's buffers, emptied of meaning, for the next frame to reuse.
+#[derive(Default)]
+pub struct Recycled {
+    chunks: Vec<Vec<RasterTriangle>>,
+    vertices: Vec<DrawVertices>,
+}
+
+impl GeometryPass {
+    pub fn recycle(self) -> Recycled {
+        Recycled { chunks: self.triangles.into_empty_chunks(), vertices: self.vertices }
+    }
 }
 
 /// Triangles per set-up work item. Clipping turns one triangle into at most 7, so a chunk's
@@ -64,55 +86,74 @@ impl Prepared<'_> {
         }
     }
 
-    fn vertex_stage(&self, draw: &Draw) -> DrawVertices {
-        let out = transform(
-            &draw.mesh.positions,
-            draw.mesh.normals.as_deref(),
-            &draw.model_view,
-            &self.projection,
-            &draw.normal_matrix,
-        );
+    fn vertex_transform(&self, draw: &Draw) -> VertexTransform {
+        VertexTransform { model_view: draw.model_view, projection: self.projection, normal_matrix: draw.normal_matrix }
+    }
+
+    fn viewport(&self) -> Viewport {
+        Viewport { width: self.width, height: self.height }
+    }
+
+    /// The vertex stage of one draw into `verts` (a finished frame's, whose allocations it
+    /// reuses). `keep_geometry`: the frame has AOVs or float layers, which read the view-space
+    /// position and normal of every pixel.
+    fn vertex_stage(&self, draw: &Draw, keep_geometry: bool, verts: &mut DrawVertices) {
+        let m = self.vertex_transform(draw);
+        let (positions, normals) = (&draw.mesh.positions, draw.mesh.normals.as_deref());
+        // A Gouraud draw's pixels read view positions and normals only for the AOVs and float
+        // layers; its vertex lighting recomputes them where they are not stored.
+        let store_view = keep_geometry || draw.mode != Mode::Gouraud;
+        transform(positions, normals, &m, &self.viewport(), store_view, &mut verts.out);
         let color = self.materials[draw.material].color;
-        let base_color = draw.vertex_colors.then(|| match &draw.mesh.colors {
+        verts.base_color = draw.vertex_colors.then(|| match &draw.mesh.colors {
             Some(cs) => cs.iter().map(|c| color * *c).collect(),
             // three.js multiplies by the default generic attribute (0, 0, 0): black.
-            None => vec![Vec3::ZERO; draw.mesh.positions.len()],
+            None => vec![Vec3::ZERO; positions.len()],
         });
-        let viewport = Viewport { width: self.width, height: self.height };
-        let screen = out.clip.par_iter().with_min_len(4096).map(|c| project_vertex(*c, &viewport)).collect();
-        let mut verts = DrawVertices { out, base_color, gouraud_front: None, gouraud_back: None, screen };
+        let (mut front, mut back) = (verts.gouraud_front.take(), verts.gouraud_back.take());
         if draw.mode == Mode::Gouraud {
             let material = &self.materials[draw.material];
-            let normals = verts.out.view_normal.as_ref().expect("gouraud draws have normals");
+            let normals = normals.expect("gouraud draws have normals");
+            let out = &verts.out;
+            let view_point = |i: usize| match &out.view_normal {
+                Some(stored) => (out.view_position[i], stored[i]),
+                None => (m.view_position(positions[i]), m.view_normal(normals[i])),
+            };
             // Lit in batches of lanes, as the pixels are: the same kernel, the same bits.
-            let eval = |sign: f32| -> Vec<Components> {
-                let mut lit = vec![Components::ZERO; normals.len()];
+            let eval = |sign: f32, lit: &mut Option<Vec<VertexLight>>| {
+                let lit = lit.get_or_insert_with(Vec::new);
+                lit.clear();
+                lit.resize(positions.len(), VertexLight::default());
                 lit.par_chunks_mut(BATCH).enumerate().for_each(|(c, out)| {
                     let mut lanes = Lanes::<BATCH>::default();
                     for (k, i) in (c * BATCH..c * BATCH + out.len()).enumerate() {
-                        let position = verts.out.view_position[i];
+                        let (position, normal) = view_point(i);
                         let point = SurfacePoint {
                             position,
-                            normal: normals[i] * sign,
+                            normal: normal * sign,
                             view: view_vector(self.orthographic, position),
-                            base_color: self.base_color(draw, &verts, i as u32),
+                            base_color: self.base_color(draw, verts, i as u32),
                         };
                         let lane = lanes.push(material, &point);
                         debug_assert_eq!(lane, k);
                     }
                     shade_lanes(self.model, &self.lights, &mut lanes);
                     for (k, o) in out.iter_mut().enumerate() {
-                        *o = lanes.components(k, material.emissive);
+                        let (ambient, diffuse, specular) =
+                            (lanes.ambient.get(k), lanes.diffuse.get(k), lanes.specular.get(k));
+                        *o = VertexLight { ambient, diffuse, specular };
                     }
                 });
-                lit
             };
-            let front = (draw.side != Side::Back).then(|| eval(1.0));
-            let back = (draw.side != Side::Front).then(|| eval(-1.0));
-            verts.gouraud_front = front;
-            verts.gouraud_back = back;
+            if draw.side != Side::Back {
+                eval(1.0, &mut front);
+            }
+            if draw.side != Side::Front {
+                eval(-1.0, &mut back);
+            }
         }
-        verts
+        verts.gouraud_front = front.filter(|_| draw.mode == Mode::Gouraud && draw.side != Side::Back);
+        verts.gouraud_back = back.filter(|_| draw.mode == Mode::Gouraud && draw.side != Side::Front);
     }
 
     /// What flat shading needs of triangle `idx` of a draw (used where a draw needs it).
@@ -147,26 +188,31 @@ impl Prepared<'_> {
         range: std::ops::Range<usize>,
         tris: &mut Vec<RasterTriangle>,
     ) {
-        let viewport = Viewport { width: self.width, height: self.height };
+        let viewport = self.viewport();
         let indices = &draw.mesh.indices[draw.first_index + range.start * 3..draw.first_index + range.end * 3];
         for (t, idx) in indices.chunks_exact(3).enumerate() {
             let idx = [idx[0], idx[1], idx[2]];
             let triangle = (range.start + t) as u32;
-            let screen = idx.map(|i| &verts.screen[i as usize]);
-            if screen.iter().all(|v| v.inside) {
+            let screen = idx.map(|i| &verts.out.screen[i as usize]);
+            if screen.iter().all(|v| v.inside()) {
                 setup_projected(screen, &viewport, draw.cull(), draw.mirrored, draw_index as u32, triangle, tris);
             } else {
-                let clip = idx.map(|i| verts.out.clip[i as usize]);
+                // Crosses the clip volume (rare): clip-space positions recomputed for clipping.
+                let transform = self.vertex_transform(draw);
+                let clip = idx.map(|i| transform.clip_position(draw.mesh.positions[i as usize]));
                 setup_triangle(clip, &viewport, draw.cull(), draw.mirrored, draw_index as u32, triangle, tris);
             }
         }
     }
 
-    /// The frame's geometry work. `recycled`: empty triangle chunks of an earlier frame, whose
-    /// allocations set-up reuses (a frame of a big mesh would otherwise allocate, fault in and
-    /// free its size in memory each time).
-    pub fn geometry_pass(&self, mut recycled: Vec<Vec<RasterTriangle>>) -> GeometryPass {
-        let vertices: Vec<DrawVertices> = self.draws.par_iter().map(|d| self.vertex_stage(d)).collect();
+    /// The frame's geometry work. `recycled`: an earlier frame's buffers, whose allocations
+    /// this frame reuses (a frame of a big mesh would otherwise allocate, fault in and free its
+    /// size in memory each time). `keep_geometry`: as for [`Self::vertex_stage`].
+    pub fn geometry_pass(&self, recycled: Recycled, keep_geometry: bool) -> GeometryPass {
+        let Recycled { chunks: mut recycled, mut vertices } = recycled;
+        vertices.resize_with(self.draws.len(), DrawVertices::default);
+        vertices.truncate(self.draws.len());
+        self.draws.par_iter().zip(&mut vertices).for_each(|(d, v)| self.vertex_stage(d, keep_geometry, v));
         // Set-up work in chunks of SETUP_CHUNK triangles in (draw, triangle) order, a chunk
         // spanning draws where they are small, so one big mesh spreads over the threads and
         // many small ones do not make many tiny chunks.

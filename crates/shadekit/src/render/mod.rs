@@ -17,7 +17,6 @@ pub use auto_camera::auto_camera;
 
 use crate::image::{Aov, FloatLayer, Frame, Pixels, RenderReport, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 use crate::raster::bin::Bins;
-use crate::raster::setup::RasterTriangle;
 use crate::raster::tile::{TileVisibility, NO_TRIANGLE};
 use crate::raster::TILE_SIZE;
 use crate::scene::Scene;
@@ -55,7 +54,7 @@ pub struct Renderer<'s> {
     options: RenderOptions,
     pool: Option<rayon::ThreadPool>,
     /// The last frame's raster triangle chunks, emptied, for the next frame to fill.
-    recycled: std::sync::Mutex<Vec<Vec<RasterTriangle>>>,
+    recycled: std::sync::Mutex<geometry_pass::Recycled>,
 }
 
 /// Renders `scene` once.
@@ -217,7 +216,7 @@ impl<'s> Renderer<'s> {
         let p = &self.prepared;
         let w = p.width as usize;
         let recycled = std::mem::take(&mut *self.recycled.lock().unwrap_or_else(|e| e.into_inner()));
-        let pass = p.geometry_pass(recycled);
+        let pass = p.geometry_pass(recycled, !self.colour_only());
         let bins = Bins::from_chunks(&pass.triangles, p.width, p.height);
         self.reset_frame(frame);
         // A band is one row of tiles: a contiguous run of image rows in every buffer, so the
@@ -264,7 +263,7 @@ impl<'s> Renderer<'s> {
                 non_finite
             })
             .collect();
-        *self.recycled.lock().unwrap_or_else(|e| e.into_inner()) = pass.triangles.into_empty_chunks();
+        *self.recycled.lock().unwrap_or_else(|e| e.into_inner()) = pass.recycle();
         for pixel in non_finite.into_iter().flatten() {
             frame.report.non_finite_pixels += 1;
             if frame.report.non_finite_examples.len() < 16 {
@@ -285,7 +284,7 @@ impl<'s> Renderer<'s> {
     ) {
         let TileScratch { batch, slot_of, bytes, shaders } = scratch;
         // Whether anything reads a sample's position and normal besides lighting.
-        let geometry = !self.colour_only(band);
+        let geometry = !self.colour_only();
         let p = &self.prepared;
         let stride = p.width as usize;
         let background_linear = p.background_linear();
@@ -367,8 +366,8 @@ impl<'s> Renderer<'s> {
     }
 
     /// Whether the frame has only the colour image (no AOV, no float layer).
-    fn colour_only(&self, band: &Band) -> bool {
-        self.options.aovs.is_empty() && band.floats.is_empty()
+    fn colour_only(&self) -> bool {
+        self.options.aovs.is_empty() && !self.options.float_layers
     }
 
     /// Lights the batch's pixels, resolves them into the band and empties the batch.
@@ -385,7 +384,7 @@ impl<'s> Renderer<'s> {
         let p = &self.prepared;
         p.light_batch(batch);
         let stride = p.width as usize;
-        if self.colour_only(band) {
+        if self.colour_only() {
             // No sample to build.
             p.encode_lanes(batch, bytes);
             let bytes = &*bytes;

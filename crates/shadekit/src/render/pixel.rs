@@ -69,7 +69,9 @@ pub struct TriangleShader<'a> {
     origin: (u32, u32),
     /// `Σ λₖ/wₖ`: the perspective divisor.
     divisor: Plane<f32>,
-    position: Plane<Vec3>,
+    /// View-space position and normal; `None` where the draw keeps none (see
+    /// [`DrawVertices`](super::geometry_pass::DrawVertices)).
+    position: Option<Plane<Vec3>>,
     normal: Option<Plane<Vec3>>,
     color: Option<Plane<Vec3>>,
     gouraud: Option<[Plane<Vec3>; 4]>,
@@ -84,7 +86,7 @@ impl TriangleShader<'_> {
 
 /// The planes of λₖ/wₖ (k = 0, 1, 2) over pixel coordinates relative to `origin`.
 fn weight_planes(t: &RasterTriangle, origin: (u32, u32)) -> [Plane<f32>; 3] {
-    let inv_area = 1.0 / t.area as f64;
+    let inv_area = 1.0 / t.area() as f64;
     let cx = origin.0 as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
     let cy = origin.1 as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
     std::array::from_fn(|k| {
@@ -112,7 +114,7 @@ impl Prepared<'_> {
         let t = pass.triangles.get(id);
         let draw = &self.draws[t.draw as usize];
         let verts = &pass.vertices[t.draw as usize];
-        let first = draw.first_index + t.triangle as usize * 3;
+        let first = draw.first_index + t.triangle() as usize * 3;
         let idx = [draw.mesh.indices[first], draw.mesh.indices[first + 1], draw.mesh.indices[first + 2]];
         let needs_face = draw.mode == Mode::Flat || draw.mode == Mode::Unlit && verts.out.view_normal.is_none();
         let bounds = t.bounds();
@@ -120,17 +122,18 @@ impl Prepared<'_> {
         let w = weight_planes(t, origin);
         let divisor = Plane::weighted(&w, [1.0f32; 3]);
         let plane = |attr: &[Vec3]| attribute_plane(&w, t, idx, |i| attr[i]);
-        let position = plane(&verts.out.view_position);
+        let position = (!verts.out.view_position.is_empty()).then(|| plane(&verts.out.view_position));
         let normal = verts.out.view_normal.as_deref().map(plane);
         let color = verts.base_color.as_deref().map(plane);
         let gouraud = if draw.mode == Mode::Gouraud {
-            let per_vertex = if t.back_facing { &verts.gouraud_back } else { &verts.gouraud_front };
+            let per_vertex = if t.back_facing() { &verts.gouraud_back } else { &verts.gouraud_front };
             let g = per_vertex.as_ref().expect("gouraud results for the drawn side");
+            let emissive = self.materials[draw.material].emissive;
             Some([
                 attribute_plane(&w, t, idx, |i| g[i].ambient),
                 attribute_plane(&w, t, idx, |i| g[i].diffuse),
                 attribute_plane(&w, t, idx, |i| g[i].specular),
-                attribute_plane(&w, t, idx, |i| g[i].emissive),
+                attribute_plane(&w, t, idx, |_| emissive),
             ])
         } else {
             None
@@ -139,7 +142,7 @@ impl Prepared<'_> {
             draw,
             material: &self.materials[draw.material],
             face: if needs_face { self.face_data(draw, verts, idx) } else { FaceData::default() },
-            back_facing: t.back_facing,
+            back_facing: t.back_facing(),
             origin,
             divisor,
             position,
@@ -172,7 +175,7 @@ impl Prepared<'_> {
         let zero = Plane { c: Vec3::ZERO, dx: Vec3::ZERO, dy: Vec3::ZERO };
         let run = LitRun {
             divisor: s.divisor,
-            position: s.position,
+            position: s.position.expect("per-pixel lit draws keep their view positions"),
             normal: s.normal.unwrap_or(zero),
             color: s.color.unwrap_or(zero),
             x0: (x0 - s.origin.0) as i32,
@@ -213,10 +216,12 @@ impl Prepared<'_> {
         assert!(lanes.end <= BATCH, "the caller splits runs to fit the batch");
         assert!(batch.kind == BatchKind::Gouraud, "the caller starts a Gouraud batch");
         let terms = *s.gouraud.as_ref().expect("gouraud planes for a gouraud draw");
+        // A draw keeps its view positions and normals exactly when something reads them.
+        debug_assert_eq!(geometry, s.position.is_some() && s.normal.is_some());
         let run = GouraudRun {
             divisor: s.divisor,
-            position: s.position,
-            normal: s.normal.expect("gouraud draws have normals"),
+            position: s.position.unwrap_or_default(),
+            normal: s.normal.unwrap_or_default(),
             terms,
             x0: (x0 - s.origin.0) as i32,
             y: (py - s.origin.1) as f32,
@@ -244,7 +249,7 @@ impl Prepared<'_> {
         let x = (px - s.origin.0) as f32;
         let y = (py - s.origin.1) as f32;
         let inv = 1.0 / s.divisor.at(x, y);
-        let position = s.position.at(x, y) * inv;
+        let position = s.position.expect("unlit draws keep their view positions").at(x, y) * inv;
         let sign = if s.back_facing { -1.0 } else { 1.0 };
         let (components, normal) = match s.draw.mode {
             Mode::Unlit => {

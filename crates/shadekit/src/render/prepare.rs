@@ -70,6 +70,7 @@ pub struct Prepared<'s> {
 /// within it; see `raster::triangles`). Ten times the loaders' default limit.
 pub const MAX_DRAWN_TRIANGLES: usize = 500_000_000;
 const _: () = assert!(MAX_DRAWN_TRIANGLES.div_ceil(super::geometry_pass::SETUP_CHUNK) < MAX_CHUNKS);
+const _: () = assert!(MAX_DRAWN_TRIANGLES <= crate::raster::setup::MAX_TRIANGLE_NUMBER as usize);
 
 pub fn prepare<'s>(scene: &'s Scene, size: [u32; 2]) -> Result<Prepared<'s>, RenderError> {
     let [width, height] = size;
