@@ -67,7 +67,7 @@ fn vertices(mesh: &Mesh, s: &Scene) -> VertexOutput {
 
 fn vertex_transform(s: &Scene) -> VertexTransform {
     let (model_view, projection, normal_matrix) = matrices(s);
-    VertexTransform { model_view, projection, normal_matrix }
+    VertexTransform::new(&model_view, &projection, &normal_matrix)
 }
 
 /// Set-up as the renderer does it: from the projected vertices, or from recomputed clip-space
@@ -95,7 +95,12 @@ fn stages(c: &mut Criterion) {
     let v = vertices(mesh, &s);
     let tris = triangles(mesh, &s, &v);
     let bins = Bins::new(&tris, W, H);
-    c.bench_function("vertex 125k vertices", |b| b.iter(|| black_box(vertices(mesh, &s))));
+    c.bench_function("vertex 125k vertices", |b| {
+        // Into the same output each time, as the renderer reuses a frame's buffers.
+        let (m, viewport) = (vertex_transform(&s), Viewport { width: W, height: H });
+        let mut out = VertexOutput::default();
+        b.iter(|| transform(&mesh.positions, mesh.normals.as_deref(), &m, &viewport, true, black_box(&mut out)))
+    });
     c.bench_function("setup 250k triangles", |b| b.iter(|| black_box(triangles(mesh, &s, &v))));
     c.bench_function("bin", |b| b.iter(|| black_box(Bins::new(&tris, W, H))));
     c.bench_function("raster all tiles", |b| {

@@ -25,7 +25,7 @@ pub struct Polygon {
     pub len: usize,
 }
 
-/// The six planes as signed distances `d(v) ≥ 0` inside.
+/// The six planes as signed distances `d(v) ≥ 0` inside ([`is_inside_xyzw`] repeats them).
 fn distance(plane: usize, v: Vec4) -> f32 {
     match plane {
         0 => v.z + v.w,              // near
@@ -37,15 +37,26 @@ fn distance(plane: usize, v: Vec4) -> f32 {
     }
 }
 
+#[inline(always)]
 fn outcode(v: Vec4) -> u8 {
-    (0..6).fold(0, |code, p| if distance(p, v) < 0.0 { code | 1 << p } else { code })
+    (0..6).fold(0, |code, p| code | u8::from(distance(p, v) < 0.0) << p)
 }
 
 /// A finite vertex inside all six planes: a triangle of three such vertices is
 /// [`Clipped::Inside`], whatever else holds.
-#[inline]
+#[inline(always)]
 pub fn is_inside(v: Vec4) -> bool {
-    v.is_finite() && outcode(v) == 0
+    is_inside_xyzw([v.x, v.y, v.z, v.w])
+}
+
+/// [`is_inside`] on the components: `outcode == 0` written out, branch-free, for the vertex
+/// stage's SIMD loop.
+#[inline(always)]
+pub fn is_inside_xyzw([x, y, z, w]: [f32; 4]) -> bool {
+    let finite = x.is_finite() & y.is_finite() & z.is_finite() & w.is_finite();
+    let g = GUARD_BAND * w;
+    let outside = (z + w < 0.0) | (w - z < 0.0) | (g - x < 0.0) | (g + x < 0.0) | (g - y < 0.0) | (g + y < 0.0);
+    finite & !outside
 }
 
 /// What clipping made of a triangle. Returned by value: the polygon lives on the stack.

@@ -7,7 +7,7 @@
 //! (in y-down space, for positive area: a *top* edge runs in +x with dy = 0, a *left* edge has
 //! dy < 0), so edges shared by two triangles are covered exactly once.
 
-use super::clip::{clip_triangle, is_inside, ClipVertex, Clipped};
+use super::clip::{clip_triangle, is_inside_xyzw, ClipVertex, Clipped};
 use super::SUBPIXEL_ONE;
 use glam::{Vec3, Vec4};
 
@@ -167,36 +167,44 @@ impl ProjectedVertex {
 /// Projects a vertex the way set-up projects the corners of an unclipped triangle, so a
 /// triangle of three inside vertices can be set up from these ([`setup_projected`]) with the
 /// same result as from clip space, without projecting each vertex once per triangle.
+/// Branch-free, so the vertex stage's loop runs in SIMD lanes: an outside vertex is projected
+/// too (whatever that gives) and then marked.
+#[inline(always)]
 pub fn project_vertex(clip: Vec4, viewport: &Viewport) -> ProjectedVertex {
-    if !is_inside(clip) {
-        return ProjectedVertex::default();
-    }
-    let v = viewport.project(&ClipVertex { position: clip, bary: Vec3::ZERO });
-    debug_assert!(!v.inv_w.is_nan());
-    ProjectedVertex { x: v.x, y: v.y, z: v.z, inv_w: v.inv_w }
+    project_vertex_xyzw(clip.to_array(), viewport)
+}
+
+/// [`project_vertex`] on the components (for the vertex stage's SIMD loop).
+#[inline(always)]
+pub fn project_vertex_xyzw(clip: [f32; 4], viewport: &Viewport) -> ProjectedVertex {
+    let (x, y, z, inv_w) = viewport.project_point(clip);
+    let inv_w = if is_inside_xyzw(clip) { inv_w } else { f32::NAN };
+    ProjectedVertex { x, y, z, inv_w }
 }
 
 impl Viewport {
     fn project(&self, v: &ClipVertex) -> ScreenVertex {
-        let p = v.position;
-        let inv_w = 1.0 / p.w;
-        let (nx, ny, nz) = (p.x * inv_w, p.y * inv_w, p.z * inv_w);
+        let (x, y, z, inv_w) = self.project_point(v.position.to_array());
+        ScreenVertex { x, y, z, inv_w, bary: v.bary }
+    }
+
+    /// Fixed-point x and y, window depth and `1/w` of a clip-space point.
+    #[inline(always)]
+    fn project_point(&self, [px, py, pz, pw]: [f32; 4]) -> (i32, i32, f32, f32) {
+        let inv_w = 1.0 / pw;
+        let (nx, ny, nz) = (px * inv_w, py * inv_w, pz * inv_w);
         let half_w = self.width as f32 * 0.5;
         let half_h = self.height as f32 * 0.5;
         // GL window x = (ndc + 1)·W/2 from the left; y from the bottom, flipped to rows from the top.
         let wx = nx * half_w + half_w;
         let wy = self.height as f32 - (ny * half_h + half_h);
         // Round half away from zero, as `f64::round` does, without its libm call (the guard
-        // band keeps |c·256| far below 2^31, where adding 0.5 and truncating is exact).
+        // band keeps |c·256| far below 2^31, where adding ±0.5 and truncating is exact).
         let snap = |c: f32| {
             let v = c as f64 * SUBPIXEL_ONE as f64;
-            if v >= 0.0 {
-                (v + 0.5) as i32
-            } else {
-                (v - 0.5) as i32
-            }
+            (v + if v >= 0.0 { 0.5 } else { -0.5 }) as i32
         };
-        ScreenVertex { x: snap(wx), y: snap(wy), z: nz * 0.5 + 0.5, inv_w, bary: v.bary }
+        (snap(wx), snap(wy), nz * 0.5 + 0.5, inv_w)
     }
 }
 

@@ -87,7 +87,7 @@ impl Prepared<'_> {
     }
 
     fn vertex_transform(&self, draw: &Draw) -> VertexTransform {
-        VertexTransform { model_view: draw.model_view, projection: self.projection, normal_matrix: draw.normal_matrix }
+        VertexTransform::new(&draw.model_view, &self.projection, &draw.normal_matrix)
     }
 
     fn viewport(&self) -> Viewport {
