@@ -16,7 +16,7 @@ One frame = clear + the draws + glReadPixels of the whole RGBA8 image into a pre
 (which waits for the rasteriser to finish): the same work three.js's frame and shadekit's bench do.
 
 Modes:
-  llvmpipe_peer.py SCENE.mesh.json --size WxH [--camera NAME] [--frames N] [--warmup K] [-o PNG]
+  llvmpipe_peer.py SCENE.mesh.json --size WxH [--camera NAME] [--frames N] [--warmup K] [--warmup-ms T] [-o PNG]
       one JSON line, like `shadekit bench`;
   llvmpipe_peer.py --serve
       JSON lines on stdin/stdout for bench/run (one context for the whole run).
@@ -307,7 +307,7 @@ class Peer:
             vao.render(moderngl.TRIANGLES, vertices=count, first=first)
         fbo.read_into(s["pixels"], components=4, alignment=1)
 
-    def bench(self, header_path, width, height, frames, warmup, camera=None, png=None):
+    def bench(self, header_path, width, height, frames, warmup, camera=None, png=None, warmup_ms=0):
         header = json.loads(Path(header_path).read_text())
         camera = camera or camera_for(header, width, height)
         upload_ms = self.load(header_path, camera)
@@ -315,8 +315,11 @@ class Peer:
         self.resize(width, height)
         self.frame()  # first frame: shader compilation (llvmpipe compiles at first draw)
         first_ms = (time.perf_counter() - t0) * 1000
-        for _ in range(warmup):
+        # K warm-up frames, and more until warmup_ms have passed.
+        warm_start, warmup_frames = time.perf_counter(), 0
+        while warmup_frames < warmup or (time.perf_counter() - warm_start) * 1000 < warmup_ms:
             self.frame()
+            warmup_frames += 1
         times = []
         for _ in range(frames):
             t = time.perf_counter()
@@ -332,6 +335,7 @@ class Peer:
             "triangles": header["triangles"],
             "frames": frames,
             "warmup": warmup,
+            "warmup_frames": warmup_frames,
             "median_ms": round(statistics.median(times), 3),
             "min_ms": round(min(times), 3),
             "max_ms": round(max(times), 3),
@@ -369,7 +373,8 @@ def serve():
         if req.get("cmd") == "quit":
             break
         try:
-            r = peer.bench(req["header"], req["width"], req["height"], req["frames"], req["warmup"], req.get("camera"), req.get("png"))
+            r = peer.bench(req["header"], req["width"], req["height"], req["frames"], req["warmup"], req.get("camera"), req.get("png"),
+                           req.get("warmup_ms", 0))
             print(json.dumps({"ok": True, **r}), flush=True)
         except Exception as e:  # noqa: BLE001
             peer.unload()
@@ -385,6 +390,7 @@ def main():
     ap.add_argument("--camera", help="camera name (default: the one whose aspect matches --size)")
     ap.add_argument("--frames", type=int, default=20)
     ap.add_argument("--warmup", type=int, default=3)
+    ap.add_argument("--warmup-ms", type=float, default=0, help="go on warming up until this many ms have passed")
     ap.add_argument("-o", "--output", help="also write the last frame as a PNG")
     ap.add_argument("--info", action="store_true", help="print the GL strings and exit")
     a = ap.parse_args()
@@ -396,7 +402,7 @@ def main():
         return 0
     if not a.header:
         ap.error("a scene header (scenes/NAME.mesh.json) is needed")
-    r = peer.bench(a.header, a.size[0], a.size[1], a.frames, a.warmup, a.camera, a.output)
+    r = peer.bench(a.header, a.size[0], a.size[1], a.frames, a.warmup, a.camera, a.output, a.warmup_ms)
     r.pop("frames_ms")
     print(json.dumps(r))
     return 0

@@ -4,8 +4,8 @@ run on one machine. See bench/NOTES.md for what each column means; `bench/run --
 
 Per case (scene x resolution), in this order: `shadekit bench` with all threads, with 1 thread,
 the llvmpipe peer (lib/llvmpipe_peer.py, one process for the run), the three.js peer
-(lib/threejs-peer.mjs: one Chromium for the run). Every renderer: warm-up frames, then timed
-frames, median reported; a frame is the render plus the read-back of the 8-bit image to memory;
+(lib/threejs-peer.mjs: one Chromium for the run). Every renderer: warm-up frames (at least K and
+at least T ms of them), then timed frames, median reported; a frame is the render plus the read-back of the 8-bit image to memory;
 scene load/upload/first-frame times are reported apart. At 512x512 every renderer's last frame is
 saved under bench/out/pictures/ and compared with shadekit's.
 """
@@ -69,6 +69,9 @@ def parse_args(argv):
     ap.add_argument("--renderers", help=f"comma-separated subset of {','.join(RENDERERS)} (default: all)")
     ap.add_argument("--frames", type=int, help="timed frames per case (default 20; --quick 5)")
     ap.add_argument("--warmup", type=int, help="warm-up frames per case (default 3; --quick 1)")
+    ap.add_argument("--warmup-ms", type=int, help="and warm up for at least this long, every renderer (default 500; "
+                    "--quick 200): on a virtual machine a second thread can take tens of frames to be woken "
+                    "as fast as in the steady state")
     ap.add_argument("--cli-runs", type=int, default=20, help="runs of the whole `shadekit render` CLI to time (0: skip; default 20)")
     ap.add_argument("--no-build", action="store_true", help="use target/release/shadekit as it is (or $SHADEKIT)")
     ap.add_argument("--no-pictures", action="store_true", help="skip saving and comparing the 512x512 frames")
@@ -79,8 +82,9 @@ def parse_args(argv):
     a = ap.parse_args(argv)
     a.frames = a.frames if a.frames is not None else (5 if a.quick else 20)
     a.warmup = a.warmup if a.warmup is not None else (1 if a.quick else 3)
-    if a.frames < 1 or a.warmup < 0:
-        ap.error("--frames must be >= 1 and --warmup >= 0")
+    a.warmup_ms = a.warmup_ms if a.warmup_ms is not None else (200 if a.quick else 500)
+    if a.frames < 1 or a.warmup < 0 or a.warmup_ms < 0:
+        ap.error("--frames must be >= 1, --warmup and --warmup-ms >= 0")
     a.renderers = split(a.renderers) or list(RENDERERS)
     for r in a.renderers:
         if r not in RENDERERS:
@@ -100,7 +104,7 @@ def parse_args(argv):
             a.sizes.append((w, h))
     # Only the full, default run writes bench/results/ (what the README quotes); anything else
     # goes to bench/out/ unless --results says otherwise.
-    a.canonical = not (a.scenes or a.sizes_given or a.quick) and a.renderers == RENDERERS and (a.frames, a.warmup) == (20, 3)
+    a.canonical = not (a.scenes or a.sizes_given or a.quick) and a.renderers == RENDERERS and (a.frames, a.warmup, a.warmup_ms) == (20, 3, 500)
     return a
 
 
@@ -243,13 +247,14 @@ class LinePeer:
                 self.proc.wait()
 
 
-def shadekit_bench_rss(exe, scene_file, camera, w, h, frames, warmup, threads=None, png=None):
+def shadekit_bench_rss(exe, scene_file, camera, w, h, frames, warmup, warmup_ms, threads=None, png=None):
     """`shadekit bench` under GNU time, for the process's own peak RSS.
 
     Not wait4 from here: Python starts children with vfork, and Linux carries the parent's
     high-water RSS into the child's ru_maxrss across exec, so every child would report at least
     this interpreter's size. GNU time forks from a process of a few hundred KiB."""
-    cmd = [str(exe), "bench", str(scene_file), "--size", f"{w}x{h}", "--frames", str(frames), "--warmup", str(warmup)]
+    cmd = [str(exe), "bench", str(scene_file), "--size", f"{w}x{h}", "--frames", str(frames), "--warmup", str(warmup),
+           "--warmup-ms", str(warmup_ms)]
     if camera:
         cmd += ["--camera", camera]
     if threads:
@@ -414,7 +419,7 @@ def tables(res):
     threads = next((c["shadekit"].get("threads") for c in res["cases"] if c.get("shadekit") and "threads" in c["shadekit"]), None)
     lines.append("")
     lines.append(f"Median ms per frame (render + read-back of the 8-bit image), {res['settings']['frames']} frames after "
-                 f"{res['settings']['warmup']} warm-up. shadekit = all threads ({threads}); ratios > 1× mean shadekit is faster.")
+                 f"{res['settings']['warmup']} warm-up (and at least {res['settings'].get('warmup_ms', 0)} ms of warm-up frames). shadekit = all threads ({threads}); ratios > 1× mean shadekit is faster.")
     lines.append("¹ three.js has no Gouraud shading for MeshPhongMaterial: skipped (shadekit draws the native scene with "
                  "`\"shading\": \"gouraud\"`, llvmpipe lights per vertex).")
     lines.append("")
@@ -542,7 +547,7 @@ def measure(a, argv, exe, t_start, phases, t):
         "argv": argv,
         "machine": machine_info(),
         "versions": versions(exe),
-        "settings": {"quick": a.quick, "frames": a.frames, "warmup": a.warmup, "renderers": a.renderers,
+        "settings": {"quick": a.quick, "frames": a.frames, "warmup": a.warmup, "warmup_ms": a.warmup_ms, "renderers": a.renderers,
                      "sizes": [f"{w}x{h}" for w, h in a.sizes], "scenes": names},
         "peers": {},
         "cases": [],
@@ -551,7 +556,7 @@ def measure(a, argv, exe, t_start, phases, t):
 
     if "shadekit" in a.renderers:
         # The process's own footprint (binary, libraries, thread stacks): a 16x16 frame of 80 triangles.
-        base = shadekit_bench_rss(exe, SCENES / manifest["scenes"]["overdraw"]["files"]["shadekit"], "camera-1x1", 16, 16, 1, 0)
+        base = shadekit_bench_rss(exe, SCENES / manifest["scenes"]["overdraw"]["files"]["shadekit"], "camera-1x1", 16, 16, 1, 0, 0)
         res["shadekit_baseline_rss_bytes"] = base.get("peak_rss_bytes")
 
     t = time.perf_counter()
@@ -585,15 +590,19 @@ def measure(a, argv, exe, t_start, phases, t):
             for r in a.renderers:
                 if r == "shadekit":
                     png = pictures / f"{name}-shadekit.png" if want_png else None
-                    case[r] = shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, png=png)
+                    case[r] = shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, a.warmup_ms)
+                    if png:
+                        # The picture from a run of its own, so that the PNG encoder's memory is
+                        # not in the timed run's peak RSS.
+                        shadekit_bench_rss(exe, sk_file, sk_cam, w, h, 1, 0, 0, png=png)
                     pngs["shadekit"] = png
                 elif r == "shadekit-1":
-                    case[r] = shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, threads=1)
+                    case[r] = shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, a.warmup_ms, threads=1)
                 elif r == "llvmpipe":
                     png = pictures / f"{name}-llvmpipe.png" if want_png else None
                     rep = peers["llvmpipe"].request({"header": str(SCENES / s["files"]["llvmpipe"]), "camera": camera,
                                                      "width": w, "height": h, "frames": a.frames, "warmup": a.warmup,
-                                                     "png": str(png) if png else None})
+                                                     "warmup_ms": a.warmup_ms, "png": str(png) if png else None})
                     case[r] = rep if rep.pop("ok") else {"error": rep.get("error")}
                     pngs["llvmpipe"] = png
                 elif r == "threejs":
@@ -601,7 +610,8 @@ def measure(a, argv, exe, t_start, phases, t):
                         case[r] = None
                         continue
                     rep = peers["threejs"].request({"scene": s["files"]["threejs"], "camera": camera, "width": w, "height": h,
-                                                    "frames": a.frames, "warmup": a.warmup, "capture": want_png})
+                                                    "frames": a.frames, "warmup": a.warmup, "warmup_ms": a.warmup_ms,
+                                                    "capture": want_png})
                     if rep.pop("ok"):
                         image = rep.pop("image", None)
                         if image:

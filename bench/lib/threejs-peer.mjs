@@ -7,12 +7,12 @@
 // scenes) and the scenes from bench/scenes/, on 127.0.0.1 only.
 //
 // Modes:
-//   node lib/threejs-peer.mjs SCENE.json --size WxH [--camera NAME] [--frames N] [--warmup K] [-o PNG.rgba]
+//   node lib/threejs-peer.mjs SCENE.json --size WxH [--camera NAME] [--frames N] [--warmup K] [--warmup-ms T] [-o PNG.rgba]
 //       one JSON line (times in ms), like `shadekit bench`;
 //   node lib/threejs-peer.mjs --serve
 //       JSON lines on stdin/stdout for bench/run: first {"ok":true,"info":{...}}, then one reply
 //       per request {"scene": "NAME.json", "camera", "width", "height", "frames", "warmup",
-//       "capture": bool}; a capture comes back as base64 RGBA, rows top-first.
+//       "warmup_ms", "capture": bool}; a capture comes back as base64 RGBA, rows top-first.
 
 import fs from 'node:fs';
 import path from 'node:path';
@@ -64,10 +64,10 @@ export class ThreePeer {
   }
 
   /** scene: a file name inside bench/scenes/. */
-  async bench({ scene, camera, width, height, frames, warmup, capture = false }) {
+  async bench({ scene, camera, width, height, frames, warmup, warmup_ms = 0, capture = false }) {
     this.errors = [];
     const load = await this.page.evaluate(([u, c, w, h]) => window.bench.load(u, c, w, h), [`/scenes/${scene}`, camera, width, height]);
-    const run = await this.page.evaluate(([f, k]) => window.bench.run(f, k), [frames, warmup]);
+    const run = await this.page.evaluate(([f, k, ms]) => window.bench.run(f, k, ms), [frames, warmup, warmup_ms]);
     const image = capture ? await this.page.evaluate(() => window.bench.capture()) : null;
     await this.page.evaluate(() => window.bench.unload());
     const t = run.times;
@@ -80,6 +80,7 @@ export class ThreePeer {
       calls: run.calls,
       frames,
       warmup,
+      warmup_frames: run.warmup_frames,
       median_ms: r3(median(t)),
       min_ms: r3(Math.min(...t)),
       max_ms: r3(Math.max(...t)),
@@ -99,12 +100,13 @@ export class ThreePeer {
 }
 
 function parseArgs(argv) {
-  const a = { frames: 20, warmup: 3, size: [512, 512], camera: null, output: null, serve: false, scene: null };
+  const a = { frames: 20, warmup: 3, warmup_ms: 0, size: [512, 512], camera: null, output: null, serve: false, scene: null };
   for (let i = 0; i < argv.length; i++) {
     const v = argv[i];
     if (v === '--serve') a.serve = true;
     else if (v === '--frames') a.frames = Number(argv[++i]);
     else if (v === '--warmup') a.warmup = Number(argv[++i]);
+    else if (v === '--warmup-ms') a.warmup_ms = Number(argv[++i]);
     else if (v === '--camera') a.camera = argv[++i];
     else if (v === '-o' || v === '--output') a.output = argv[++i];
     else if (v === '--size') {
@@ -112,7 +114,7 @@ function parseArgs(argv) {
       if (!m) throw new Error('--size must be WxH');
       a.size = [Number(m[1]), Number(m[2])];
     } else if (v === '-h' || v === '--help') {
-      console.log('usage: node lib/threejs-peer.mjs SCENE.json --size WxH [--camera NAME] [--frames N] [--warmup K] [-o OUT.rgba]\n       node lib/threejs-peer.mjs --serve');
+      console.log('usage: node lib/threejs-peer.mjs SCENE.json --size WxH [--camera NAME] [--frames N] [--warmup K] [--warmup-ms T] [-o OUT.rgba]\n       node lib/threejs-peer.mjs --serve');
       process.exit(0);
     } else if (!a.scene) a.scene = v;
     else throw new Error(`unexpected argument ${v}`);
@@ -159,7 +161,7 @@ async function main() {
   const peer = await ThreePeer.start();
   try {
     const [w, h] = a.size;
-    const r = await peer.bench({ scene: path.basename(a.scene), camera: a.camera || cameraFor(w, h), width: w, height: h, frames: a.frames, warmup: a.warmup, capture: !!a.output });
+    const r = await peer.bench({ scene: path.basename(a.scene), camera: a.camera || cameraFor(w, h), width: w, height: h, frames: a.frames, warmup: a.warmup, warmup_ms: a.warmup_ms, capture: !!a.output });
     if (a.output) fs.writeFileSync(a.output, Buffer.from(r.image, 'base64'));
     delete r.image;
     delete r.frames_ms;

@@ -4,7 +4,8 @@
 //   load(url, camera, w, h)        -> fetches and parses a three.js JSON scene, sizes the canvas,
 //                                     draws the first frame (shader compilation and the buffers'
 //                                     upload happen there); reports each step's time apart
-//   run(frames, warmup)            -> warm-up frames, then the timed frames' times (ms)
+//   run(frames, warmup, warmupMs)  -> warm-up frames (and more until warmupMs have passed), then
+//                                     the timed frames' times (ms)
 //   capture()                      -> the last frame, RGBA base64, rows top-first
 //   unload()                       -> disposes the scene's GPU resources
 // One frame = renderer.render(scene, camera) + gl.readPixels of the whole canvas into a
@@ -65,15 +66,20 @@ async function load(url, cameraName, w, h) {
   };
 }
 
-function run(frames, warmup) {
-  for (let i = 0; i < warmup; i++) frame();
+function run(frames, warmup, warmupMs = 0) {
+  const warmStart = performance.now();
+  let warmupFrames = 0;
+  while (warmupFrames < warmup || performance.now() - warmStart < warmupMs) {
+    frame();
+    warmupFrames++;
+  }
   const times = [];
   for (let i = 0; i < frames; i++) {
     const t = performance.now();
     frame();
     times.push(performance.now() - t);
   }
-  return { times, triangles: renderer.info.render.triangles, calls: renderer.info.render.calls };
+  return { times, warmup_frames: warmupFrames, triangles: renderer.info.render.triangles, calls: renderer.info.render.calls };
 }
 
 function capture() {

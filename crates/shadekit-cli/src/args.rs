@@ -37,6 +37,10 @@ pub struct BenchArgs {
     /// Untimed warm-up frames before them.
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(0..=100_000))]
     pub warmup: u32,
+    /// Go on warming up until this many milliseconds have passed, however many frames that is
+    /// (a machine's threads can take many frames to reach their steady state).
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=600_000))]
+    pub warmup_ms: u32,
     /// Render threads (default: all cores).
     #[arg(long, value_parser = parse_threads)]
     pub threads: Option<usize>,

@@ -1,7 +1,8 @@
 //! `shadekit bench`: the steady-state frame time of a scene, measured through the library.
 //!
-//! The scene is loaded and prepared once (reported as `prepare_ms`), then `warmup` frames and
-//! `frames` timed frames are rendered into memory — a frame is the whole pipeline up to the
+//! The scene is loaded and prepared once (reported as `prepare_ms`), then `warmup` frames (and
+//! more until `warmup_ms` have passed; `warmup_frames` says how many) and `frames` timed frames
+//! are rendered into memory — a frame is the whole pipeline up to the
 //! resolved 8-bit image, the equivalent of a GPU renderer's draw plus read-back. Frames are
 //! rendered into one reused image ([`Renderer::render_into`]), as the GPU peers read back into
 //! one preallocated buffer. One JSON line on stdout: what `bench/run` reads, and what anyone
@@ -27,8 +28,12 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     })?;
     let prepare_ms = ms(start.elapsed());
     let mut frame = shadekit::image::Frame::default();
-    for _ in 0..args.warmup {
+    let warm_start = Instant::now();
+    let mut warmup_frames = 0u64;
+    let warm_for = std::time::Duration::from_millis(args.warmup_ms.into());
+    while warmup_frames < args.warmup.into() || warm_start.elapsed() < warm_for {
         renderer.render_into(std::hint::black_box(&mut frame));
+        warmup_frames += 1;
     }
     let mut times = Vec::with_capacity(args.frames as usize);
     for _ in 0..args.frames {
@@ -52,6 +57,7 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         "height": renderer.height(),
         "triangles": triangles,
         "frames": args.frames,
+        "warmup_frames": warmup_frames,
         "threads": args.threads.unwrap_or_else(rayon_threads),
         "median_ms": round3(median),
         "min_ms": round3(times[0]),

@@ -110,6 +110,33 @@ fn model_override_changes_the_image() {
 }
 
 #[test]
+fn bench_prints_one_json_line_and_writes_the_last_frame() {
+    let dir = scratch("bench");
+    let scene = dir.join("scene.json");
+    fs::write(&scene, GOOD).unwrap();
+    let png = dir.join("last.png");
+    let s = |p: &Path| p.to_str().unwrap().to_owned();
+    let args =
+        ["bench", &s(&scene), "--size", "32x24", "--frames", "3", "--warmup", "2", "--warmup-ms", "20", "-o", &s(&png)];
+    let out = shadekit(&args);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let line: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON line");
+    assert_eq!(
+        (line["width"].as_u64(), line["height"].as_u64(), line["frames"].as_u64()),
+        (Some(32), Some(24), Some(3))
+    );
+    assert!(line["triangles"].as_u64().unwrap() > 0);
+    // At least the frames asked for, and as many more as 20 ms of warm-up took.
+    assert!(line["warmup_frames"].as_u64().unwrap() >= 2);
+    let (min, median, max) =
+        (line["min_ms"].as_f64().unwrap(), line["median_ms"].as_f64().unwrap(), line["max_ms"].as_f64().unwrap());
+    assert!(0.0 <= min && min <= median && median <= max, "{line}");
+    assert!(line["prepare_ms"].as_f64().unwrap() >= 0.0);
+    let (w, h, _) = shadekit::image::read_png_rgb8(&png).unwrap();
+    assert_eq!((w, h), (32, 24));
+}
+
+#[test]
 fn info_lists_objects_triangles_lights_materials() {
     let o = shadekit(&["info", repo().join("examples/scenes/shading-modes.json").to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));

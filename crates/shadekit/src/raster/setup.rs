@@ -224,20 +224,22 @@ pub fn setup_triangle(
         ClipVertex { position: clip[1], bary: Vec3::Y },
         ClipVertex { position: clip[2], bary: Vec3::Z },
     ];
-    let (poly, len, clipped) = match clip_triangle(clip) {
+    let (poly, len) = match clip_triangle(clip) {
         Clipped::Rejected => return,
         Clipped::Inside => {
-            let mut p = [originals[0]; 9];
-            p[..3].copy_from_slice(&originals);
-            (p, 3, false)
+            let v = originals.map(|o| {
+                let (x, y, z, inv_w) = viewport.project_point(o.position.to_array());
+                ProjectedVertex { x, y, z, inv_w }
+            });
+            return setup_projected([&v[0], &v[1], &v[2]], viewport, cull, mirrored, draw, triangle, out);
         }
-        Clipped::Polygon(p) => (p.vertices, p.len, true),
+        Clipped::Polygon(p) => (p.vertices, p.len),
     };
     let mut sv = [viewport.project(&poly[0]); 9];
     for i in 1..len {
         sv[i] = viewport.project(&poly[i]);
     }
-    setup_polygon(&sv[..len], clipped, viewport, cull, mirrored, draw, triangle, out);
+    setup_polygon(&sv[..len], viewport, cull, mirrored, draw, triangle, out);
 }
 
 /// [`setup_triangle`] for a triangle whose three vertices are all inside the clip volume
@@ -253,19 +255,87 @@ pub fn setup_projected(
     out: &mut Vec<RasterTriangle>,
 ) {
     debug_assert!(v.iter().all(|p| p.inside()));
-    let bary = [Vec3::X, Vec3::Y, Vec3::Z];
-    let sv: [ScreenVertex; 3] =
-        std::array::from_fn(|k| ScreenVertex { x: v[k].x, y: v[k].y, z: v[k].z, inv_w: v[k].inv_w, bary: bary[k] });
-    setup_polygon(&sv, false, viewport, cull, mirrored, draw, triangle, out);
+    // The one-piece case of `setup_polygon`, written out: this is the path of nearly every
+    // triangle of a big mesh, half of which culling drops right after the area.
+    let area = twice_area([v[0].x, v[0].y], [v[1].x, v[1].y], [v[2].x, v[2].y]);
+    if area == 0 {
+        return;
+    }
+    let back_facing = (area > 0) != mirrored;
+    if !cull.keeps(back_facing) {
+        return;
+    }
+    // Positive area: the last two vertices swapped where it is negative.
+    let swapped = area < 0;
+    let v = if swapped { [v[0], v[2], v[1]] } else { v };
+    let corners = Corners {
+        x: v.map(|p| p.x),
+        y: v.map(|p| p.y),
+        z: v.map(|p| p.z),
+        inv_w: v.map(|p| p.inv_w),
+        clipped_bary: None,
+    };
+    push_covering(corners, viewport, back_facing, swapped, draw, triangle, out);
 }
 
-/// Facing, culling and the fan of raster triangles of a projected convex polygon (`clipped`:
-/// made by clipping, else the original triangle with barycentrics X, Y, Z).
-#[inline]
+impl Cull {
+    /// Whether a triangle of this facing survives.
+    #[inline(always)]
+    fn keeps(self, back_facing: bool) -> bool {
+        match self {
+            Cull::Back => !back_facing,
+            Cull::Front => back_facing,
+            Cull::None => true,
+        }
+    }
+}
+
+/// A raster triangle's corners, positively oriented.
+struct Corners {
+    x: [i32; 3],
+    y: [i32; 3],
+    z: [f32; 3],
+    inv_w: [f32; 3],
+    clipped_bary: Option<Box<[Vec3; 3]>>,
+}
+
+/// Appends the raster triangle of `c` to `out` unless it covers no pixel centre of the image.
+/// `swapped`: an unclipped triangle's last two vertices were swapped.
+#[inline(always)]
+fn push_covering(
+    c: Corners,
+    viewport: &Viewport,
+    back_facing: bool,
+    swapped: bool,
+    draw: u32,
+    triangle: u32,
+    out: &mut Vec<RasterTriangle>,
+) {
+    let Some(bounds) = centres_in_image(c.x, c.y, viewport) else { return };
+    debug_assert!(triangle <= TRIANGLE_MASK);
+    let flags = if back_facing { BACK_FACING } else { 0 } | if swapped { SWAPPED } else { 0 };
+    let t = RasterTriangle {
+        x: c.x,
+        y: c.y,
+        z: c.z,
+        inv_w: c.inv_w,
+        clipped_bary: c.clipped_bary,
+        draw,
+        triangle_and_flags: triangle | flags,
+    };
+    // A triangle smaller than a few pixels often covers no pixel centre at all (most of a
+    // million-triangle mesh seen small): testing its few candidates here keeps it out of the
+    // frame's memory, the bins and the tiles.
+    if centre_count(bounds) > SMALL_BOX_CENTRES || t.covers_a_centre(bounds) {
+        out.push(t);
+    }
+}
+
+/// Facing, culling and the fan of raster triangles of a projected convex polygon made by
+/// clipping.
 #[allow(clippy::too_many_arguments)]
 fn setup_polygon(
     sv: &[ScreenVertex],
-    clipped: bool,
     viewport: &Viewport,
     cull: Cull,
     mirrored: bool,
@@ -284,12 +354,7 @@ fn setup_polygon(
     }
     // Negative area in y-down space = counter-clockwise in GL window space = front.
     let back_facing = (total > 0) != mirrored;
-    let keep = match cull {
-        Cull::Back => !back_facing,
-        Cull::Front => back_facing,
-        Cull::None => true,
-    };
-    if !keep {
+    if !cull.keeps(back_facing) {
         return;
     }
     for i in 1..len - 1 {
@@ -298,29 +363,17 @@ fn setup_polygon(
         if area == 0 || (area > 0) != (total > 0) {
             continue;
         }
-        let swapped = area < 0;
-        if swapped {
+        if area < 0 {
             std::mem::swap(&mut b, &mut c);
         }
-        let (x, y) = ([a.x, b.x, c.x], [a.y, b.y, c.y]);
-        let Some(bounds) = centres_in_image(x, y, viewport) else { continue };
-        debug_assert!(triangle <= TRIANGLE_MASK);
-        let flags = if back_facing { BACK_FACING } else { 0 } | if swapped && !clipped { SWAPPED } else { 0 };
-        let t = RasterTriangle {
-            x,
-            y,
+        let corners = Corners {
+            x: [a.x, b.x, c.x],
+            y: [a.y, b.y, c.y],
             z: [a.z, b.z, c.z],
             inv_w: [a.inv_w, b.inv_w, c.inv_w],
-            clipped_bary: clipped.then(|| Box::new([a.bary, b.bary, c.bary])),
-            draw,
-            triangle_and_flags: triangle | flags,
+            clipped_bary: Some(Box::new([a.bary, b.bary, c.bary])),
         };
-        // A triangle smaller than a few pixels often covers no pixel centre at all (most of
-        // a million-triangle mesh seen small): testing its few candidates here keeps it out
-        // of the frame's memory, the bins and the tiles.
-        if centre_count(bounds) > SMALL_BOX_CENTRES || t.covers_a_centre(bounds) {
-            out.push(t);
-        }
+        push_covering(corners, viewport, back_facing, false, draw, triangle, out);
     }
 }
 
