@@ -22,4 +22,4 @@ pub const SUBPIXEL_BITS: u32 = 8;
 /// One pixel in fixed-point units.
 pub const SUBPIXEL_ONE: i64 = 1 << SUBPIXEL_BITS;
 /// Tile edge length in pixels.
-pub const TILE_SIZE: u32 = 32;
+pub const TILE_SIZE: u32 = 64;
