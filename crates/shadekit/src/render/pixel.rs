@@ -185,16 +185,9 @@ impl Prepared<'_> {
             material_color: s.color.is_none().then_some(m.color),
             orthographic: self.orthographic,
         };
-        let b = &mut batch.lanes;
-        interpolate_run(&run, lanes.clone(), b);
-        b.specular_color.fill(lanes.clone(), m.specular);
-        b.shininess[lanes.clone()].fill(m.shininess);
-        b.has_specular[lanes.clone()].fill(m.kind == MaterialKind::Phong);
-        b.ka[lanes.clone()].fill(m.ka);
-        b.kd[lanes.clone()].fill(m.kd);
-        b.ks[lanes.clone()].fill(m.ks);
-        b.len += count;
-        batch.emissive.fill(lanes, m.emissive);
+        interpolate_run(&run, lanes.clone(), &mut batch.lanes);
+        batch.fill_material(s.draw.material, m, start);
+        batch.lanes.len += count;
         batch.runs.push((x0, py, count as u32));
     }
 
@@ -229,6 +222,8 @@ impl Prepared<'_> {
         };
         let b = &mut batch.lanes;
         interpolate_gouraud_run(&run, lanes, geometry, b, &mut batch.emissive);
+        // The interpolated emitted term overwrote what `fill_material` left there.
+        batch.material_from = None;
         b.len += count;
         batch.runs.push((x0, py, count as u32));
     }
@@ -407,6 +402,9 @@ pub struct LitBatch {
     emissive: Soa3<BATCH>,
     /// The row runs the lanes came from, in lane order: `(x0, y, count)`.
     runs: Vec<(u32, u32, u32)>,
+    /// `(material, lane)`: lanes `lane..BATCH` hold that material's parameters (see
+    /// [`LitBatch::fill_material`]).
+    material_from: Option<(usize, usize)>,
 }
 
 impl Default for LitBatch {
@@ -416,6 +414,7 @@ impl Default for LitBatch {
             lanes: Lanes::default(),
             emissive: Soa3::ZERO,
             runs: Vec::with_capacity(BATCH),
+            material_from: None,
         }
     }
 }
@@ -427,6 +426,25 @@ impl LitBatch {
 
     pub fn room(&self) -> usize {
         BATCH - self.lanes.len
+    }
+
+    /// Gives lanes `start..` the parameters of material `index` (`m`). They are written for
+    /// the rest of the batch at once and kept while runs of the same material follow — from
+    /// one batch to the next too — since writing them per run cost as much as interpolating a
+    /// run of a few pixels.
+    fn fill_material(&mut self, index: usize, m: &SurfaceMaterial, start: usize) {
+        if matches!(self.material_from, Some((i, from)) if i == index && from <= start) {
+            return;
+        }
+        let (b, lanes) = (&mut self.lanes, start..BATCH);
+        b.specular_color.fill(lanes.clone(), m.specular);
+        b.shininess[lanes.clone()].fill(m.shininess);
+        b.has_specular[lanes.clone()].fill(m.kind == MaterialKind::Phong);
+        b.ka[lanes.clone()].fill(m.ka);
+        b.kd[lanes.clone()].fill(m.kd);
+        b.ks[lanes.clone()].fill(m.ks);
+        self.emissive.fill(lanes, m.emissive);
+        self.material_from = Some((index, start));
     }
 
     pub fn clear(&mut self) {
