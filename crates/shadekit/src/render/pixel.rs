@@ -307,14 +307,17 @@ fn interpolate<const SMOOTH_ONLY: bool>(run: &LitRun, lanes: std::ops::Range<usi
     let face = run.face_normal.unwrap_or(Vec3::ZERO);
     let material_color = run.material_color.unwrap_or(Vec3::ZERO);
     let (use_face, use_material, ortho) = (run.face_normal.is_some(), run.material_color.is_some(), run.orthographic);
-    for i in 0..n {
+    // Over lane numbers bounded by BATCH in the loop condition itself: then the compiler drops
+    // the arrays' bounds checks, which would otherwise be a second loop exit and leave 1 to 16
+    // pixels of every run (most runs, whole) to a scalar loop.
+    for k in start..(start + n).min(BATCH) {
+        let i = k - start;
         let (x, y) = ((run.x0 + i as i32) as f32, run.y);
         let inv = 1.0 / run.divisor.at(x, y);
         let p = run.position.at(x, y) * inv;
         // The divisor is positive, so the normal's direction needs no division.
         let smooth = run.normal.at(x, y).normalize_or_zero() * run.sign;
         let v = (-p).normalize_or_zero();
-        let k = start + i;
         b.position.set(k, p);
         if SMOOTH_ONLY {
             b.normal.set(k, smooth);
@@ -370,10 +373,11 @@ fn interpolate_gouraud<const GEOMETRY: bool>(
     let (start, n) = (lanes.start, lanes.len());
     assert!(start + n <= BATCH, "lanes within the batch");
     let [ta, td, ts, te] = run.terms;
-    for i in 0..n {
+    // Lane numbers bounded in the loop condition, as in `interpolate`.
+    for k in start..(start + n).min(BATCH) {
+        let i = k - start;
         let (x, y) = ((run.x0 + i as i32) as f32, run.y);
         let inv = 1.0 / run.divisor.at(x, y);
-        let k = start + i;
         if GEOMETRY {
             b.position.set(k, run.position.at(x, y) * inv);
             b.normal.set(k, run.normal.at(x, y).normalize_or_zero() * run.sign);
