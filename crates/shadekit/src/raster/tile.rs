@@ -139,13 +139,15 @@ impl TileVisibility {
             spans.for_each(|py, lo, hi, e| {
                 let z_row = e[0] as f64 * z[0] + e[1] as f64 * z[1] + e[2] as f64 * z[2];
                 let base = ((py - rect[1]) * width + (spans.x0 - rect[0])) as usize;
-                let (depth, triangle) = (&mut depth[base..], &mut triangle[base..]);
-                // Branch-free so the compiler can vectorise the span.
-                for i in lo as usize..=hi as usize {
+                let span = base + lo as usize..base + hi as usize + 1;
+                // Branch-free, over slices of exactly the span (no bounds check to exit the
+                // loop early), so the compiler vectorises it.
+                let (depth, triangle) = (&mut depth[span.clone()], &mut triangle[span]);
+                for (i, (d, t)) in (lo as usize..).zip(depth.iter_mut().zip(triangle.iter_mut())) {
                     let z = (z_row + dz * i as f64) as f32;
-                    let pass = z <= depth[i];
-                    depth[i] = if pass { z } else { depth[i] };
-                    triangle[i] = if pass { position } else { triangle[i] };
+                    let pass = z <= *d;
+                    *d = if pass { z } else { *d };
+                    *t = if pass { position } else { *t };
                 }
             });
         }
