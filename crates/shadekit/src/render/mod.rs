@@ -390,11 +390,10 @@ impl<'s> Renderer<'s> {
             let bytes = &*bytes;
             for (first, x0, y, count) in batch.runs() {
                 let row = (y - band.y0) as usize * stride + x0 as usize;
-                let pixels = band.color[row * 3..(row + count) * 3].chunks_exact_mut(3);
-                for (i, pixel) in (first..first + count).zip(pixels) {
-                    pixel.copy_from_slice(&bytes.get(i));
-                    if !bytes.finite[i] {
-                        non_finite.push((x0 + (i - first) as u32, y));
+                band.color[row * 3..(row + count) * 3].copy_from_slice(bytes.run(first..first + count));
+                for (i, &finite) in bytes.finite[first..first + count].iter().enumerate() {
+                    if !finite {
+                        non_finite.push((x0 + i as u32, y));
                     }
                 }
             }

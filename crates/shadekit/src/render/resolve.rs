@@ -110,23 +110,25 @@ impl Prepared<'_> {
     }
 }
 
-/// A lit batch's resolved colours, a column per channel, and whether the lane's sum is finite
-/// (a non-finite lane is black).
+/// A lit batch's resolved colours, packed RGB lane after lane as the image stores them (so a
+/// run's pixels are one copy), and whether each lane's sum is finite (a non-finite lane is
+/// black).
 pub struct LaneBytes {
-    pub rgb: [[u8; BATCH]; 3],
+    pub rgb: [u8; 3 * BATCH],
     pub finite: [bool; BATCH],
 }
 
 impl Default for LaneBytes {
     fn default() -> Self {
-        LaneBytes { rgb: [[0; BATCH]; 3], finite: [false; BATCH] }
+        LaneBytes { rgb: [0; 3 * BATCH], finite: [false; BATCH] }
     }
 }
 
 impl LaneBytes {
+    /// Lanes `lanes`' colours, packed RGB.
     #[inline]
-    pub fn get(&self, i: usize) -> [u8; 3] {
-        [self.rgb[0][i], self.rgb[1][i], self.rgb[2][i]]
+    pub fn run(&self, lanes: std::ops::Range<usize>) -> &[u8] {
+        &self.rgb[lanes.start * 3..lanes.end * 3]
     }
 }
 
@@ -175,8 +177,8 @@ fn encode_each(batch: &LitBatch, out: &mut LaneBytes, encode: impl Fn(Vec3) -> [
         let finite = sum.is_finite();
         let rgb = encode(sum);
         out.finite[i] = finite;
-        for (channel, &byte) in out.rgb.iter_mut().zip(&rgb) {
-            channel[i] = if finite { byte } else { 0 };
+        for (c, &byte) in rgb.iter().enumerate() {
+            out.rgb[3 * i + c] = if finite { byte } else { 0 };
         }
     }
 }
