@@ -92,11 +92,6 @@ struct TileScratch<'a> {
 
 const NO_SLOT: u32 = u32::MAX;
 
-/// A tile's row of background pixels, to copy from.
-fn scratch_background_row(rgb: [u8; 3]) -> [u8; 3 * TILE_SIZE as usize] {
-    std::array::from_fn(|i| rgb[i % 3])
-}
-
 /// How many values at the start of `row` equal the first (`row` is not empty). Compares
 /// sixteen at a time, which compiles to SIMD compares.
 #[inline]
@@ -243,10 +238,16 @@ impl<'s> Renderer<'s> {
             layer.data.chunks_mut(rows * w * n).zip(&mut bands).for_each(|(c, b)| b.floats.push(c));
         }
         let tiles_x = bins.tiles_x as usize;
+        // Every band starts as the background, whole rows at a time (one long copy per row, and
+        // the band's rows are then in cache for the tiles); the tiles overwrite what they cover.
+        let background_row = p.background_bytes().repeat(w);
         let non_finite: Vec<Vec<(u32, u32)>> = bands
             .into_par_iter()
             .enumerate()
             .map(|(ty, mut band)| {
+                for row in band.color.chunks_exact_mut(w * 3) {
+                    row.copy_from_slice(&background_row);
+                }
                 let mut non_finite = Vec::new();
                 let mut scratch = TileScratch::default();
                 for tx in 0..tiles_x {
@@ -288,12 +289,10 @@ impl<'s> Renderer<'s> {
         let p = &self.prepared;
         let stride = p.width as usize;
         let background_linear = p.background_linear();
-        let background_row = &scratch_background_row(p.background_bytes());
         let width = (rect[2] - rect[0] + 1) as usize;
-        // The background over `count` pixels from band index `at`, in the colour image and the
-        // float layer "rgb".
+        // The background over `count` pixels from band index `at` in the float layer "rgb" (the
+        // colour image has it already: see `render_frame`).
         let fill_background = |band: &mut Band, at: usize, count: usize| {
-            band.color[at * 3..(at + count) * 3].copy_from_slice(&background_row[..count * 3]);
             if let Some(rgb) = band.floats.first_mut() {
                 for c in rgb[at * 3..(at + count) * 3].chunks_exact_mut(3) {
                     c.copy_from_slice(&background_linear.to_array());
@@ -302,8 +301,10 @@ impl<'s> Renderer<'s> {
         };
         if list.is_empty() {
             // Nothing to rasterize: the background, row by row.
-            for py in rect[1]..=rect[3] {
-                fill_background(band, (py - band.y0) as usize * stride + rect[0] as usize, width);
+            if !band.floats.is_empty() {
+                for py in rect[1]..=rect[3] {
+                    fill_background(band, (py - band.y0) as usize * stride + rect[0] as usize, width);
+                }
             }
             return;
         }
