@@ -7,7 +7,7 @@
 //! [`Components`] as ambient = indirect diffuse, diffuse = direct diffuse,
 //! specular = direct specular, emissive = total emissive radiance.
 
-use super::lanes::{shade_one, Lanes};
+use super::lanes::{shade_one, Lanes, Soa3};
 use super::lights::{with_attenuation, LightSet, SurfaceMaterial};
 use super::transcendental::{exp2, pow};
 use super::{Components, SurfacePoint};
@@ -23,44 +23,71 @@ fn fresnel(f0: Vec3, vh: f32) -> Vec3 {
     f0 * (1.0 - f) + Vec3::splat(f)
 }
 
-#[inline(always)]
-fn blinn_phong(l: Vec3, v: Vec3, n: Vec3, specular: Vec3, shininess: f32) -> Vec3 {
-    let h = (l + v).normalize();
-    let nh = n.dot(h).clamp(0.0, 1.0);
-    let vh = v.dot(h).clamp(0.0, 1.0);
-    let g = 0.25;
-    let d = RECIPROCAL_PI * (shininess * 0.5 + 1.0) * pow(nh, shininess);
-    fresnel(specular, vh) * (g * d)
+/// What one direct light's specular lobe needs of each lane, from [`direct_diffuse`].
+///
+/// A light is two passes over the lanes: the geometry and the diffuse term, then the lobe with
+/// its `pow` and `exp2`. In one loop the f64 polynomials' constants did not fit in the vector
+/// registers next to everything else and were reloaded each time; split, each loop keeps its
+/// own. Each lane gets the same operations either way.
+struct DirectTerms<const N: usize> {
+    irradiance: Soa3<N>,
+    nh: [f32; N],
+    vh: [f32; N],
+    on: [bool; N],
 }
 
-/// Adds lane `i`'s share of one direct light (unit `l` toward it, `color` attenuated).
+impl<const N: usize> DirectTerms<N> {
+    const ZERO: Self = DirectTerms { irradiance: Soa3::ZERO, nh: [0.0; N], vh: [0.0; N], on: [false; N] };
+}
+
+/// Adds lane `i`'s diffuse share of one direct light (unit `l` toward it, `color` attenuated)
+/// and keeps what its specular lobe needs in `t`.
 #[inline(always)]
-fn add_direct<const N: usize>(b: &mut Lanes<N>, i: usize, l: Vec3, color: Vec3, on: bool) {
+fn direct_diffuse<const N: usize>(b: &mut Lanes<N>, t: &mut DirectTerms<N>, i: usize, l: Vec3, color: Vec3, on: bool) {
     let (n, v) = (b.normal.get(i), b.view.get(i));
     let nl = n.dot(l).clamp(0.0, 1.0);
     let irradiance = nl * color;
-    let lobe = irradiance * blinn_phong(l, v, n, b.specular_color.get(i), b.shininess[i]);
-    let specular = if b.has_specular[i] { lobe } else { Vec3::ZERO };
+    let h = (l + v).normalize();
+    t.nh[i] = n.dot(h).clamp(0.0, 1.0);
+    t.vh[i] = v.dot(h).clamp(0.0, 1.0);
+    t.irradiance.set(i, irradiance);
+    t.on[i] = on;
     let brdf_lambert = b.base_color.get(i) * RECIPROCAL_PI;
     // `on` masks a light that does not reach this lane (outside a spot's cone).
-    let (dd, ds) = (b.diffuse.get(i), b.specular.get(i));
+    let dd = b.diffuse.get(i);
     b.diffuse.set(i, if on { dd + irradiance * brdf_lambert } else { dd });
-    b.specular.set(i, if on { ds + specular } else { ds });
+}
+
+/// Adds every lane's specular lobe of the light `t` was filled for: three.js's normalised
+/// Blinn-Phong `F(VH) · (s/2 + 1)/π · NH^s / 4` times the irradiance.
+#[inline(always)]
+fn add_specular<const N: usize>(b: &mut Lanes<N>, t: &DirectTerms<N>) {
+    for i in 0..N {
+        let shininess = b.shininess[i];
+        let g = 0.25;
+        let d = RECIPROCAL_PI * (shininess * 0.5 + 1.0) * pow(t.nh[i], shininess);
+        let lobe = t.irradiance.get(i) * (fresnel(b.specular_color.get(i), t.vh[i]) * (g * d));
+        let specular = if b.has_specular[i] { lobe } else { Vec3::ZERO };
+        let ds = b.specular.get(i);
+        b.specular.set(i, if t.on[i] { ds + specular } else { ds });
+    }
 }
 
 /// The kernel: lights outside (in three.js's order: point, spot, directional), lanes inside.
 #[inline(always)]
 pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>) {
-    b.diffuse = super::lanes::Soa3::ZERO;
-    b.specular = super::lanes::Soa3::ZERO;
+    b.diffuse = Soa3::ZERO;
+    b.specular = Soa3::ZERO;
+    let mut t = DirectTerms::ZERO;
     for pt in &lights.points {
         with_attenuation!(pt.falloff, |attenuation| {
             for i in 0..N {
                 let lv = pt.position - b.position.get(i);
                 let d = lv.length();
-                add_direct(b, i, lv.normalize(), pt.color * attenuation(d), true);
+                direct_diffuse(b, &mut t, i, lv.normalize(), pt.color * attenuation(d), true);
             }
         });
+        add_specular(b, &t);
     }
     for s in &lights.spots {
         with_attenuation!(s.falloff, |attenuation| {
@@ -69,14 +96,16 @@ pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>) {
                 let d = lv.length();
                 let l = lv.normalize();
                 let cone = super::spot_factor(s.cone_cos, s.penumbra_cos, l.dot(s.direction));
-                add_direct(b, i, l, s.color * cone * attenuation(d), cone > 0.0);
+                direct_diffuse(b, &mut t, i, l, s.color * cone * attenuation(d), cone > 0.0);
             }
         });
+        add_specular(b, &t);
     }
     for dl in &lights.directionals {
         for i in 0..N {
-            add_direct(b, i, dl.direction, dl.color, true);
+            direct_diffuse(b, &mut t, i, dl.direction, dl.color, true);
         }
+        add_specular(b, &t);
     }
     // Indirect diffuse: the ambient sum plus each hemisphere, then times the Lambert BRDF.
     for i in 0..N {
