@@ -9,7 +9,7 @@ use glam::{DMat4, DVec3, Mat3, Vec3};
 use shadekit::color::SrgbBytes;
 use shadekit::geometry::{Mesh, SphereGeometry};
 use shadekit::raster::bin::Bins;
-use shadekit::raster::setup::{setup_projected, setup_triangle, Cull, RasterTriangle, Viewport};
+use shadekit::raster::setup::{setup_projected, setup_triangle, Cull, DrawSetup, RasterTriangle, Viewport};
 use shadekit::raster::tile::TileVisibility;
 use shadekit::raster::vertex::{transform, VertexOutput, VertexTransform};
 use shadekit::render::{RenderOptions, Renderer};
@@ -74,16 +74,17 @@ fn vertex_transform(s: &Scene) -> VertexTransform {
 /// positions for a triangle that crosses the clip volume.
 fn triangles(mesh: &Mesh, s: &Scene, v: &VertexOutput) -> Vec<RasterTriangle> {
     let viewport = Viewport { width: W, height: H };
+    let d = DrawSetup { viewport: &viewport, cull: Cull::Back, mirrored: false, draw: 0 };
     let m = vertex_transform(s);
     let mut out = Vec::new();
     for (t, idx) in mesh.indices.chunks_exact(3).enumerate() {
         let idx = [idx[0] as usize, idx[1] as usize, idx[2] as usize];
         let screen = idx.map(|i| &v.screen[i]);
         if screen.iter().all(|p| p.inside()) {
-            setup_projected(screen, &viewport, Cull::Back, false, 0, t as u32, &mut out);
+            setup_projected(screen, &d, t as u32, &mut out);
         } else {
             let clip = idx.map(|i| m.clip_position(mesh.positions[i]));
-            setup_triangle(clip, &viewport, Cull::Back, false, 0, t as u32, &mut out);
+            setup_triangle(clip, &d, t as u32, &mut out);
         }
     }
     out

@@ -96,7 +96,7 @@ impl Bins {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::raster::setup::{setup_triangle, Cull, Viewport};
+    use crate::raster::setup::{setup_triangle, Cull, DrawSetup, Viewport};
     use glam::Vec4;
 
     #[test]
@@ -114,7 +114,8 @@ mod tests {
             while chunk.len() < len {
                 let (x, y, s) = (next(), next(), next().abs() * 0.5);
                 let v = |dx: f32, dy: f32| Vec4::new(x + dx * s, y + dy * s, 0.0, 1.0);
-                setup_triangle([v(0.0, 0.0), v(1.0, 0.0), v(0.0, 1.0)], &viewport, Cull::None, false, 0, 0, &mut chunk);
+                let d = DrawSetup { viewport: &viewport, cull: Cull::None, mirrored: false, draw: 0 };
+                setup_triangle([v(0.0, 0.0), v(1.0, 0.0), v(0.0, 1.0)], &d, 0, &mut chunk);
             }
             chunks.push(chunk);
         }

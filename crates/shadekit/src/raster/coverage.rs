@@ -4,16 +4,17 @@
 //! exactly once, and random triangles must match an independent reference rasterizer.
 
 use super::bin::Bins;
-use super::setup::{setup_triangle, Cull, RasterTriangle, Viewport};
+use super::setup::{setup_triangle, Cull, DrawSetup, RasterTriangle, Viewport};
 use super::tile::for_each_covered;
 use glam::Vec4;
 
 /// How many of `triangles` (clip space, no culling) cover each pixel, row-major from the top.
 pub fn coverage_counts(triangles: &[[Vec4; 3]], width: u32, height: u32) -> Vec<u32> {
     let viewport = Viewport { width, height };
+    let setup = DrawSetup { viewport: &viewport, cull: Cull::None, mirrored: false, draw: 0 };
     let mut raster = Vec::new();
     for (i, t) in triangles.iter().enumerate() {
-        setup_triangle(*t, &viewport, Cull::None, false, 0, i as u32, &mut raster);
+        setup_triangle(*t, &setup, i as u32, &mut raster);
     }
     count(&raster, width, height)
 }

@@ -56,7 +56,6 @@ const TRIANGLE_MASK: u32 = SWAPPED - 1;
 /// The largest triangle number a raster triangle can carry.
 pub const MAX_TRIANGLE_NUMBER: u32 = TRIANGLE_MASK;
 
-const _: () = assert!(crate::image::MAX_IMAGE_SIDE <= u16::MAX as u32 + 1);
 const _: () = assert!(std::mem::size_of::<RasterTriangle>() <= 64);
 
 impl RasterTriangle {
@@ -125,6 +124,17 @@ impl RasterTriangle {
 pub struct Viewport {
     pub width: u32,
     pub height: u32,
+}
+
+/// What set-up needs of the draw a triangle belongs to.
+#[derive(Clone, Copy, Debug)]
+pub struct DrawSetup<'a> {
+    pub viewport: &'a Viewport,
+    pub cull: Cull,
+    /// Flips which winding counts as front (a world matrix with negative determinant).
+    pub mirrored: bool,
+    /// The draw's index, kept in each raster triangle.
+    pub draw: u32,
 }
 
 /// A projected vertex: fixed-point position and the values interpolated across the triangle.
@@ -208,52 +218,28 @@ impl Viewport {
     }
 }
 
-/// Sets up one triangle given in clip space, appending 0 or more raster triangles to `out`.
-/// `mirrored` flips which winding counts as front (a world matrix with negative determinant).
-pub fn setup_triangle(
-    clip: [Vec4; 3],
-    viewport: &Viewport,
-    cull: Cull,
-    mirrored: bool,
-    draw: u32,
-    triangle: u32,
-    out: &mut Vec<RasterTriangle>,
-) {
-    let originals = [
-        ClipVertex { position: clip[0], bary: Vec3::X },
-        ClipVertex { position: clip[1], bary: Vec3::Y },
-        ClipVertex { position: clip[2], bary: Vec3::Z },
-    ];
+/// Sets up triangle number `triangle` of draw `d`, given in clip space, appending 0 or more
+/// raster triangles to `out`.
+pub fn setup_triangle(clip: [Vec4; 3], d: &DrawSetup, triangle: u32, out: &mut Vec<RasterTriangle>) {
     let (poly, len) = match clip_triangle(clip) {
         Clipped::Rejected => return,
         Clipped::Inside => {
-            let v = originals.map(|o| {
-                let (x, y, z, inv_w) = viewport.project_point(o.position.to_array());
-                ProjectedVertex { x, y, z, inv_w }
-            });
-            return setup_projected([&v[0], &v[1], &v[2]], viewport, cull, mirrored, draw, triangle, out);
+            let v = clip.map(|c| project_vertex(c, d.viewport));
+            return setup_projected([&v[0], &v[1], &v[2]], d, triangle, out);
         }
         Clipped::Polygon(p) => (p.vertices, p.len),
     };
-    let mut sv = [viewport.project(&poly[0]); 9];
+    let mut sv = [d.viewport.project(&poly[0]); 9];
     for i in 1..len {
-        sv[i] = viewport.project(&poly[i]);
+        sv[i] = d.viewport.project(&poly[i]);
     }
-    setup_polygon(&sv[..len], viewport, cull, mirrored, draw, triangle, out);
+    setup_polygon(&sv[..len], d, triangle, out);
 }
 
 /// [`setup_triangle`] for a triangle whose three vertices are all inside the clip volume
 /// (`v[k].inside()`), from their [`project_vertex`] results: the same raster triangle.
 #[inline]
-pub fn setup_projected(
-    v: [&ProjectedVertex; 3],
-    viewport: &Viewport,
-    cull: Cull,
-    mirrored: bool,
-    draw: u32,
-    triangle: u32,
-    out: &mut Vec<RasterTriangle>,
-) {
+pub fn setup_projected(v: [&ProjectedVertex; 3], d: &DrawSetup, triangle: u32, out: &mut Vec<RasterTriangle>) {
     debug_assert!(v.iter().all(|p| p.inside()));
     // The one-piece case of `setup_polygon`, written out: this is the path of nearly every
     // triangle of a big mesh, half of which culling drops right after the area.
@@ -261,8 +247,8 @@ pub fn setup_projected(
     if area == 0 {
         return;
     }
-    let back_facing = (area > 0) != mirrored;
-    if !cull.keeps(back_facing) {
+    let back_facing = (area > 0) != d.mirrored;
+    if !d.cull.keeps(back_facing) {
         return;
     }
     // Positive area: the last two vertices swapped where it is negative.
@@ -275,7 +261,7 @@ pub fn setup_projected(
         inv_w: v.map(|p| p.inv_w),
         clipped_bary: None,
     };
-    push_covering(corners, viewport, back_facing, swapped, draw, triangle, out);
+    push_covering(corners, d, back_facing, swapped, triangle, out);
 }
 
 impl Cull {
@@ -304,14 +290,13 @@ struct Corners {
 #[inline(always)]
 fn push_covering(
     c: Corners,
-    viewport: &Viewport,
+    d: &DrawSetup,
     back_facing: bool,
     swapped: bool,
-    draw: u32,
     triangle: u32,
     out: &mut Vec<RasterTriangle>,
 ) {
-    let Some(bounds) = centres_in_image(c.x, c.y, viewport) else { return };
+    let Some(bounds) = centres_in_image(c.x, c.y, d.viewport) else { return };
     debug_assert!(triangle <= TRIANGLE_MASK);
     let flags = if back_facing { BACK_FACING } else { 0 } | if swapped { SWAPPED } else { 0 };
     let t = RasterTriangle {
@@ -320,7 +305,7 @@ fn push_covering(
         z: c.z,
         inv_w: c.inv_w,
         clipped_bary: c.clipped_bary,
-        draw,
+        draw: d.draw,
         triangle_and_flags: triangle | flags,
     };
     // A triangle smaller than a few pixels often covers no pixel centre at all (most of a
@@ -333,16 +318,7 @@ fn push_covering(
 
 /// Facing, culling and the fan of raster triangles of a projected convex polygon made by
 /// clipping.
-#[allow(clippy::too_many_arguments)]
-fn setup_polygon(
-    sv: &[ScreenVertex],
-    viewport: &Viewport,
-    cull: Cull,
-    mirrored: bool,
-    draw: u32,
-    triangle: u32,
-    out: &mut Vec<RasterTriangle>,
-) {
+fn setup_polygon(sv: &[ScreenVertex], d: &DrawSetup, triangle: u32, out: &mut Vec<RasterTriangle>) {
     let len = sv.len();
     // Signed area of the whole polygon decides the facing; fan pieces that disagree after
     // snapping are slivers and are dropped.
@@ -353,8 +329,8 @@ fn setup_polygon(
         return;
     }
     // Negative area in y-down space = counter-clockwise in GL window space = front.
-    let back_facing = (total > 0) != mirrored;
-    if !cull.keeps(back_facing) {
+    let back_facing = (total > 0) != d.mirrored;
+    if !d.cull.keeps(back_facing) {
         return;
     }
     for i in 1..len - 1 {
@@ -373,7 +349,7 @@ fn setup_polygon(
             inv_w: [a.inv_w, b.inv_w, c.inv_w],
             clipped_bary: Some(Box::new([a.bary, b.bary, c.bary])),
         };
-        push_covering(corners, viewport, back_facing, false, draw, triangle, out);
+        push_covering(corners, d, back_facing, false, triangle, out);
     }
 }
 
@@ -441,14 +417,15 @@ mod tests {
         let vp = Viewport { width: 8, height: 8 };
         let ccw = [ndc(-0.5, -0.5), ndc(0.5, -0.5), ndc(0.0, 0.5)];
         let mut out = Vec::new();
-        setup_triangle(ccw, &vp, Cull::Back, false, 0, 0, &mut out);
+        let d = |cull, mirrored| DrawSetup { viewport: &vp, cull, mirrored, draw: 0 };
+        setup_triangle(ccw, &d(Cull::Back, false), 0, &mut out);
         assert_eq!(out.len(), 1);
         assert!(!out[0].back_facing());
         assert!(out[0].area() > 0);
         out.clear();
-        setup_triangle(ccw, &vp, Cull::Front, false, 0, 0, &mut out);
+        setup_triangle(ccw, &d(Cull::Front, false), 0, &mut out);
         assert!(out.is_empty());
-        setup_triangle(ccw, &vp, Cull::Front, true, 0, 0, &mut out);
+        setup_triangle(ccw, &d(Cull::Front, true), 0, &mut out);
         assert_eq!(out.len(), 1, "a mirrored draw flips the winding");
     }
 
@@ -459,10 +436,11 @@ mod tests {
         let px = |x: f32, y: f32| Vec4::new(x / 2.0 - 1.0, 1.0 - y / 2.0, 0.0, 1.0);
         let mut out = Vec::new();
         // Its box holds the centre (1.5, 1.5), but the triangle passes beside it.
-        setup_triangle([px(1.2, 1.2), px(1.9, 1.2), px(1.9, 1.6)], &vp, Cull::None, false, 0, 0, &mut out);
+        let d = DrawSetup { viewport: &vp, cull: Cull::None, mirrored: false, draw: 0 };
+        setup_triangle([px(1.2, 1.2), px(1.9, 1.2), px(1.9, 1.6)], &d, 0, &mut out);
         assert!(out.is_empty());
         // Moved so that it holds the centre: kept.
-        setup_triangle([px(1.2, 1.2), px(2.0, 1.2), px(1.2, 2.0)], &vp, Cull::None, false, 0, 1, &mut out);
+        setup_triangle([px(1.2, 1.2), px(2.0, 1.2), px(1.2, 2.0)], &d, 1, &mut out);
         assert_eq!(out.len(), 1);
         assert_eq!(out[0].triangle(), 1);
         assert_eq!(out[0].bounds(), [1, 1, 1, 1]);

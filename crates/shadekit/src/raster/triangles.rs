@@ -107,21 +107,15 @@ impl TriangleList for Chunked {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::raster::setup::{setup_triangle, Cull, Viewport};
+    use crate::raster::setup::{setup_triangle, Cull, DrawSetup, Viewport};
     use glam::Vec4;
 
     fn triangle(n: u32) -> RasterTriangle {
         let mut out = Vec::new();
         let v = |x: f32, y: f32| Vec4::new(x, y, 0.0, 1.0);
-        setup_triangle(
-            [v(-0.5, -0.5), v(0.5, -0.5), v(0.0, 0.5)],
-            &Viewport { width: 8, height: 8 },
-            Cull::None,
-            false,
-            0,
-            n,
-            &mut out,
-        );
+        let viewport = Viewport { width: 8, height: 8 };
+        let d = DrawSetup { viewport: &viewport, cull: Cull::None, mirrored: false, draw: 0 };
+        setup_triangle([v(-0.5, -0.5), v(0.5, -0.5), v(0.0, 0.5)], &d, n, &mut out);
         out[0].clone()
     }
 

@@ -6,7 +6,7 @@
 //! with matrices computed in f64 on the CPU and rounded once, as WebGL uploads them.
 //! Structure-of-arrays output, computed in parallel chunks. Clip-space positions are not kept:
 //! set-up needs them only for the few triangles that cross the clip volume, and recomputes them
-//! there with [`clip_position`] (the same operations, so the same bits) — a frame of a big mesh
+//! there with [`VertexTransform::clip_position`] (the same operations, so the same bits) — a frame of a big mesh
 //! is 16 bytes per vertex smaller for it.
 
 use super::setup::{project_vertex_xyzw, ProjectedVertex, Viewport};
@@ -97,7 +97,7 @@ const CHUNK: usize = 4096;
 
 /// `v` with `len` elements, in its own allocation where that is big enough. The callers
 /// overwrite every element, so a buffer of the right length is left as it is.
-fn refill<T: Clone>(v: &mut Vec<T>, len: usize, fill: T) {
+pub(crate) fn refill<T: Clone>(v: &mut Vec<T>, len: usize, fill: T) {
     if v.len() != len {
         v.clear();
         v.resize(len, fill);

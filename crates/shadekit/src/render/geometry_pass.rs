@@ -6,9 +6,9 @@
 //! on the number of threads.
 
 use super::prepare::{Draw, Mode, Prepared};
-use crate::raster::setup::{setup_projected, setup_triangle, RasterTriangle, Viewport};
+use crate::raster::setup::{setup_projected, setup_triangle, DrawSetup, RasterTriangle, Viewport};
 use crate::raster::triangles::{Chunked, MAX_CHUNK_LEN};
-use crate::raster::vertex::{transform, VertexOutput, VertexTransform};
+use crate::raster::vertex::{refill, transform, VertexOutput, VertexTransform};
 use crate::scene::{LightingModel, Side};
 use crate::shading::lanes::{shade_lanes, Lanes, BATCH};
 use crate::shading::{shade, Components, SurfacePoint};
@@ -110,7 +110,10 @@ impl Prepared<'_> {
             // three.js multiplies by the default generic attribute (0, 0, 0): black.
             None => vec![Vec3::ZERO; positions.len()],
         });
-        let (mut front, mut back) = (verts.gouraud_front.take(), verts.gouraud_back.take());
+        // The sides a Gouraud draw lights, in the last frame's buffers where it had them.
+        let lit_side = |not: Side| draw.mode == Mode::Gouraud && draw.side != not;
+        let mut front = lit_side(Side::Back).then(|| verts.gouraud_front.take().unwrap_or_default());
+        let mut back = lit_side(Side::Front).then(|| verts.gouraud_back.take().unwrap_or_default());
         if draw.mode == Mode::Gouraud {
             let material = &self.materials[draw.material];
             let normals = normals.expect("gouraud draws have normals");
@@ -120,10 +123,8 @@ impl Prepared<'_> {
                 None => (m.view_position(positions[i]), m.view_normal(normals[i])),
             };
             // Lit in batches of lanes, as the pixels are: the same kernel, the same bits.
-            let eval = |sign: f32, lit: &mut Option<Vec<VertexLight>>| {
-                let lit = lit.get_or_insert_with(Vec::new);
-                lit.clear();
-                lit.resize(positions.len(), VertexLight::default());
+            let eval = |sign: f32, lit: &mut Vec<VertexLight>| {
+                refill(lit, positions.len(), VertexLight::default());
                 lit.par_chunks_mut(BATCH).enumerate().for_each(|(c, out)| {
                     let mut lanes = Lanes::<BATCH>::default();
                     for (k, i) in (c * BATCH..c * BATCH + out.len()).enumerate() {
@@ -145,15 +146,14 @@ impl Prepared<'_> {
                     }
                 });
             };
-            if draw.side != Side::Back {
-                eval(1.0, &mut front);
+            if let Some(lit) = &mut front {
+                eval(1.0, lit);
             }
-            if draw.side != Side::Front {
-                eval(-1.0, &mut back);
+            if let Some(lit) = &mut back {
+                eval(-1.0, lit);
             }
         }
-        verts.gouraud_front = front.filter(|_| draw.mode == Mode::Gouraud && draw.side != Side::Back);
-        verts.gouraud_back = back.filter(|_| draw.mode == Mode::Gouraud && draw.side != Side::Front);
+        (verts.gouraud_front, verts.gouraud_back) = (front, back);
     }
 
     /// What flat shading needs of triangle `idx` of a draw (used where a draw needs it).
@@ -189,18 +189,20 @@ impl Prepared<'_> {
         tris: &mut Vec<RasterTriangle>,
     ) {
         let viewport = self.viewport();
+        let setup =
+            DrawSetup { viewport: &viewport, cull: draw.cull(), mirrored: draw.mirrored, draw: draw_index as u32 };
         let indices = &draw.mesh.indices[draw.first_index + range.start * 3..draw.first_index + range.end * 3];
         for (t, idx) in indices.chunks_exact(3).enumerate() {
             let idx = [idx[0], idx[1], idx[2]];
             let triangle = (range.start + t) as u32;
             let screen = idx.map(|i| &verts.out.screen[i as usize]);
             if screen.iter().all(|v| v.inside()) {
-                setup_projected(screen, &viewport, draw.cull(), draw.mirrored, draw_index as u32, triangle, tris);
+                setup_projected(screen, &setup, triangle, tris);
             } else {
                 // Crosses the clip volume (rare): clip-space positions recomputed for clipping.
                 let transform = self.vertex_transform(draw);
                 let clip = idx.map(|i| transform.clip_position(draw.mesh.positions[i as usize]));
-                setup_triangle(clip, &viewport, draw.cull(), draw.mirrored, draw_index as u32, triangle, tris);
+                setup_triangle(clip, &setup, triangle, tris);
             }
         }
     }
@@ -211,7 +213,6 @@ impl Prepared<'_> {
     pub fn geometry_pass(&self, recycled: Recycled, keep_geometry: bool) -> GeometryPass {
         let Recycled { chunks: mut recycled, mut vertices } = recycled;
         vertices.resize_with(self.draws.len(), DrawVertices::default);
-        vertices.truncate(self.draws.len());
         self.draws.par_iter().zip(&mut vertices).for_each(|(d, v)| self.vertex_stage(d, keep_geometry, v));
         // Set-up work in chunks of SETUP_CHUNK triangles in (draw, triangle) order, a chunk
         // spanning draws where they are small, so one big mesh spreads over the threads and

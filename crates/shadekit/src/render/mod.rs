@@ -53,7 +53,7 @@ pub struct Renderer<'s> {
     prepared: Prepared<'s>,
     options: RenderOptions,
     pool: Option<rayon::ThreadPool>,
-    /// The last frame's raster triangle chunks, emptied, for the next frame to fill.
+    /// The last frame's vertex outputs and raster-triangle chunks, for the next frame to reuse.
     recycled: std::sync::Mutex<geometry_pass::Recycled>,
 }
 
