@@ -111,23 +111,70 @@ pub fn for_each_covered(t: &RasterTriangle, rect: [u32; 4], mut f: impl FnMut(u3
 }
 
 /// The visibility buffer of one tile.
+///
+/// Rows are [`TileVisibility::stride`] apart, the width rounded up to a whole number of
+/// [`DEPTH_CHUNK`]s, so that the depth test can work on whole vectors of pixels, with the ones
+/// outside a span masked off, instead of a scalar loop over each short span's remainder.
+#[derive(Default)]
 pub struct TileVisibility {
     pub rect: [u32; 4],
     pub width: u32,
+    pub stride: usize,
     pub depth: Vec<f32>,
     /// Per pixel, row-major: the position in the rasterized list of the visible triangle, or
     /// [`NO_TRIANGLE`].
     pub triangle: Vec<u32>,
 }
 
+/// Pixels the depth test takes at a time.
+pub const DEPTH_CHUNK: usize = 16;
+
 impl TileVisibility {
     /// Rasterizes `list` (indices into `triangles`, in submission order) over `rect`.
     pub fn rasterize<T: TriangleList + ?Sized>(triangles: &T, list: &[u32], rect: [u32; 4]) -> TileVisibility {
+        let mut vis = TileVisibility::default();
+        vis.rasterize_into(triangles, list, rect);
+        vis
+    }
+
+    /// [`Self::rasterize`] into this buffer's memory.
+    pub fn rasterize_into<T: TriangleList + ?Sized>(&mut self, triangles: &T, list: &[u32], rect: [u32; 4]) {
         let width = rect[2] - rect[0] + 1;
         let height = rect[3] - rect[1] + 1;
-        let n = (width * height) as usize;
-        let mut depth = vec![1.0f32; n];
-        let mut triangle = vec![NO_TRIANGLE; n];
+        let stride = (width as usize).div_ceil(DEPTH_CHUNK) * DEPTH_CHUNK;
+        let n = stride * height as usize;
+        *self = TileVisibility {
+            rect,
+            width,
+            stride,
+            depth: std::mem::take(&mut self.depth),
+            triangle: std::mem::take(&mut self.triangle),
+        };
+        self.depth.clear();
+        self.depth.resize(n, 1.0);
+        self.triangle.clear();
+        self.triangle.resize(n, NO_TRIANGLE);
+        depth_test(triangles, list, rect, stride, &mut self.depth, &mut self.triangle);
+    }
+
+    /// The visible triangle of each pixel, one row of the tile at a time.
+    pub fn rows(&self) -> impl Iterator<Item = &[u32]> {
+        self.triangle.chunks_exact(self.stride).map(|row| &row[..self.width as usize])
+    }
+}
+
+crate::shading::lanes::simd_dispatch! {
+    /// The depth test of `list`'s triangles over `rect`, into rows `stride` apart of `depth`
+    /// and `visible` (compiled per instruction set: the chunk loop is a handful of f64 vector
+    /// operations).
+    fn depth_test<T: TriangleList + ?Sized>(
+        triangles: &T,
+        list: &[u32],
+        rect: [u32; 4],
+        stride: usize,
+        depth: &mut [f32],
+        visible: &mut [u32],
+    ) {
         for (position, &id) in list.iter().enumerate() {
             let t = triangles.get(id);
             let position = position as u32;
@@ -136,21 +183,117 @@ impl TileVisibility {
             let inv_area = 1.0 / t.area() as f64;
             let z = t.z.map(|z| z as f64 * inv_area);
             let dz = spans.step_x[0] as f64 * z[0] + spans.step_x[1] as f64 * z[1] + spans.step_x[2] as f64 * z[2];
+            // The spans' offsets are from this column of the tile.
+            let origin = (spans.x0 - rect[0]) as usize;
             spans.for_each(|py, lo, hi, e| {
                 let z_row = e[0] as f64 * z[0] + e[1] as f64 * z[1] + e[2] as f64 * z[2];
-                let base = ((py - rect[1]) * width + (spans.x0 - rect[0])) as usize;
-                let span = base + lo as usize..base + hi as usize + 1;
-                // Branch-free, over slices of exactly the span (no bounds check to exit the
-                // loop early), so the compiler vectorises it.
-                let (depth, triangle) = (&mut depth[span.clone()], &mut triangle[span]);
-                for (i, (d, t)) in (lo as usize..).zip(depth.iter_mut().zip(triangle.iter_mut())) {
-                    let z = (z_row + dz * i as f64) as f32;
-                    let pass = z <= *d;
-                    *d = if pass { z } else { *d };
-                    *t = if pass { position } else { *t };
+                let row = (py - rect[1]) as usize * stride;
+                let (first, last) = (origin + lo as usize, origin + hi as usize);
+                // Whole chunks of the row, the pixels outside the span masked off: branch-free
+                // over fixed-size arrays, so each chunk is a few vector instructions.
+                for c in (first / DEPTH_CHUNK * DEPTH_CHUNK..=last).step_by(DEPTH_CHUNK) {
+                    let at = row + c..row + c + DEPTH_CHUNK;
+                    let d: &mut [f32; DEPTH_CHUNK] = (&mut depth[at.clone()]).try_into().expect("a whole chunk");
+                    let v: &mut [u32; DEPTH_CHUNK] = (&mut visible[at]).try_into().expect("a whole chunk");
+                    for j in 0..DEPTH_CHUNK {
+                        let column = c + j;
+                        // The pixel's offset from the span's origin (negative before it).
+                        let i = column as i64 - origin as i64;
+                        let z = (z_row + dz * i as f64) as f32;
+                        let pass = (column >= first) & (column <= last) & (z <= d[j]);
+                        d[j] = if pass { z } else { d[j] };
+                        v[j] = if pass { position } else { v[j] };
+                    }
                 }
             });
         }
-        TileVisibility { rect, width, depth, triangle }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::raster::setup::{setup_triangle, Cull, DrawSetup, Viewport};
+    use glam::Vec4;
+
+    /// A small deterministic generator (xorshift64*).
+    struct Rng(u64);
+
+    impl Rng {
+        fn unit(&mut self) -> f32 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 40) as f32 / (1u64 << 24) as f32
+        }
+
+        fn range(&mut self, lo: f32, hi: f32) -> f32 {
+            lo + (hi - lo) * self.unit()
+        }
+    }
+
+    /// The depth test written pixel by pixel: each covered pixel's depth from its offset to
+    /// the first column of the triangle's box within the rectangle, as the renderer steps it.
+    fn reference(triangles: &[RasterTriangle], rect: [u32; 4]) -> (Vec<f32>, Vec<u32>) {
+        let width = (rect[2] - rect[0] + 1) as usize;
+        let n = width * (rect[3] - rect[1] + 1) as usize;
+        let (mut depth, mut visible) = (vec![1.0f32; n], vec![NO_TRIANGLE; n]);
+        for (position, t) in triangles.iter().enumerate() {
+            let x0 = t.bounds()[0].max(rect[0]);
+            let inv_area = 1.0 / t.area() as f64;
+            let z = t.z.map(|z| z as f64 * inv_area);
+            let step = |k: usize| -((t.y[(k + 2) % 3] - t.y[(k + 1) % 3]) as i64) * SUBPIXEL_ONE;
+            let dz = (0..3).map(|k| step(k) as f64 * z[k]).sum::<f64>();
+            for_each_covered(t, rect, |px, py| {
+                let (cx, cy) =
+                    (x0 as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2, py as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2);
+                let e = [t.edge(0, cx, cy), t.edge(1, cx, cy), t.edge(2, cx, cy)];
+                let z_row = e[0] as f64 * z[0] + e[1] as f64 * z[1] + e[2] as f64 * z[2];
+                let value = (z_row + dz * (px - x0) as f64) as f32;
+                let i = (py - rect[1]) as usize * width + (px - rect[0]) as usize;
+                if value <= depth[i] {
+                    depth[i] = value;
+                    visible[i] = position as u32;
+                }
+            });
+        }
+        (depth, visible)
+    }
+
+    #[test]
+    fn the_chunked_depth_test_is_the_pixel_by_pixel_one_for_any_tile_width() {
+        let vp = Viewport { width: 100, height: 80 };
+        let d = DrawSetup { viewport: &vp, cull: Cull::None, mirrored: false, draw: 0 };
+        let mut rng = Rng(0x5EED);
+        let mut triangles = Vec::new();
+        for n in 0..400 {
+            // Small, medium and large triangles, overlapping, at assorted depths.
+            let size = [0.05, 0.3, 1.5][n % 3];
+            let (cx, cy) = (rng.range(-1.2, 1.2), rng.range(-1.2, 1.2));
+            let mut v =
+                || Vec4::new(cx + rng.range(-size, size), cy + rng.range(-size, size), rng.range(-1.0, 1.0), 1.0);
+            setup_triangle([v(), v(), v()], &d, n as u32, &mut triangles);
+        }
+        let list: Vec<u32> = (0..triangles.len() as u32).collect();
+        let mut vis = TileVisibility::default();
+        let mut covered = 0;
+        // Widths below, at and above whole chunks; a buffer reused across sizes.
+        for rect in [[0, 0, 63, 63], [64, 0, 99, 63], [3, 64, 3, 79], [10, 5, 16, 30], [20, 20, 35, 41], [30, 1, 46, 9]]
+        {
+            vis.rasterize_into(triangles.as_slice(), &list, rect);
+            let (depth, visible) = reference(&triangles, rect);
+            let width = vis.width as usize;
+            let got_visible: Vec<u32> = vis.rows().flatten().copied().collect();
+            let got_depth: Vec<f32> =
+                vis.depth.chunks_exact(vis.stride).flat_map(|row| &row[..width]).copied().collect();
+            assert_eq!(got_visible, visible, "visible triangles over {rect:?}");
+            assert_eq!(
+                got_depth.iter().map(|z| z.to_bits()).collect::<Vec<_>>(),
+                depth.iter().map(|z| z.to_bits()).collect::<Vec<_>>(),
+                "depths over {rect:?}"
+            );
+            covered += visible.iter().filter(|&&t| t != NO_TRIANGLE).count();
+        }
+        assert!(covered > 3000, "the triangles should cover most of the rectangles ({covered} pixels)");
     }
 }

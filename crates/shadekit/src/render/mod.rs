@@ -81,6 +81,8 @@ enum BandPixels<'f> {
 /// triangles and the map from its triangles to them.
 #[derive(Default)]
 struct TileScratch<'a> {
+    /// The tile's visibility buffer.
+    vis: TileVisibility,
     batch: Box<pixel::LitBatch>,
     /// The set-up of each visible triangle of the tile, made when its first pixel comes.
     shaders: Vec<pixel::TriangleShader<'a>>,
@@ -88,6 +90,21 @@ struct TileScratch<'a> {
     slot_of: Vec<u32>,
     /// The batch's encoded colours.
     bytes: Box<resolve::LaneBytes>,
+    /// The tile's runs to batch, in row order; the same grouped by triangle (`group_end`: the
+    /// counting sort's offsets, by slot).
+    queued: Vec<QueuedRun>,
+    by_triangle: Vec<QueuedRun>,
+    group_end: Vec<u32>,
+}
+
+/// A row run of a visible triangle's pixels waiting for the lit batch.
+#[derive(Clone, Copy, Default)]
+struct QueuedRun {
+    /// The triangle's set-up, in `TileScratch::shaders`.
+    slot: u32,
+    x0: u32,
+    y: u32,
+    count: u32,
 }
 
 const NO_SLOT: u32 = u32::MAX;
@@ -283,7 +300,7 @@ impl<'s> Renderer<'s> {
         scratch: &mut TileScratch<'a>,
         non_finite: &mut Vec<(u32, u32)>,
     ) {
-        let TileScratch { batch, slot_of, bytes, shaders } = scratch;
+        let TileScratch { vis, batch, slot_of, bytes, shaders, queued, by_triangle, group_end } = scratch;
         // Whether anything reads a sample's position and normal besides lighting.
         let geometry = !self.colour_only();
         let p = &self.prepared;
@@ -308,12 +325,16 @@ impl<'s> Renderer<'s> {
             }
             return;
         }
-        let vis = TileVisibility::rasterize(&pass.triangles, list, rect);
+        vis.rasterize_into(&pass.triangles, list, rect);
         shaders.clear();
         slot_of.clear();
         slot_of.resize(list.len(), NO_SLOT);
-        for (py, row) in (rect[1]..).zip(vis.triangle.chunks_exact(width)) {
-            // Runs of pixels of one triangle (or of none) along the row.
+        queued.clear();
+        let reported = non_finite.len();
+        // Runs of pixels of one triangle (or of none) along each row. The background and the
+        // pixels finished one by one are done here; the runs to batch are queued, to be
+        // interpolated a triangle at a time.
+        for (py, row) in (rect[1]..).zip(vis.rows()) {
             let mut x = 0;
             while x < width {
                 let id = row[x];
@@ -329,32 +350,10 @@ impl<'s> Renderer<'s> {
                     *slot = shaders.len() as u32;
                     shaders.push(p.triangle_shader(pass, list[id as usize]));
                 }
-                let slot = *slot as usize;
-                let shader = &shaders[slot];
-                let kind = if p.lit_per_pixel(shader) {
-                    Some(pixel::BatchKind::Lit)
-                } else {
-                    shader.is_gouraud().then_some(pixel::BatchKind::Gouraud)
-                };
-                if let Some(kind) = kind {
-                    if !batch.start(kind) {
-                        self.write_lit_batch(batch, bytes, band, non_finite);
-                        batch.start(kind);
-                    }
-                    let mut done = 0;
-                    while done < run {
-                        let take = (run - done).min(batch.room());
-                        match kind {
-                            pixel::BatchKind::Lit => p.gather_lit_run(shader, py, x0 + done as u32, take, batch),
-                            pixel::BatchKind::Gouraud => {
-                                p.gather_gouraud_run(shader, py, x0 + done as u32, take, geometry, batch)
-                            }
-                        }
-                        done += take;
-                        if batch.room() == 0 {
-                            self.write_lit_batch(batch, bytes, band, non_finite);
-                        }
-                    }
+                let slot = *slot;
+                let shader = &shaders[slot as usize];
+                if p.lit_per_pixel(shader) || shader.is_gouraud() {
+                    queued.push(QueuedRun { slot, x0, y: py, count: run as u32 });
                 } else {
                     for px in x0..x0 + run as u32 {
                         let sample = p.unlit_sample(shader, px, py);
@@ -363,7 +362,54 @@ impl<'s> Renderer<'s> {
                 }
             }
         }
+        // The queued runs grouped by triangle, in the order the triangles first appear, each
+        // triangle's in row order (a counting sort).
+        group_end.clear();
+        group_end.resize(shaders.len(), 0);
+        for r in queued.iter() {
+            group_end[r.slot as usize] += 1;
+        }
+        let mut end = 0;
+        for e in group_end.iter_mut() {
+            end += *e;
+            *e = end;
+        }
+        by_triangle.clear();
+        by_triangle.resize(queued.len(), QueuedRun::default());
+        for r in queued.iter().rev() {
+            let e = &mut group_end[r.slot as usize];
+            *e -= 1;
+            by_triangle[*e as usize] = *r;
+        }
+        for group in by_triangle.chunk_by(|a, b| a.slot == b.slot) {
+            let shader = &shaders[group[0].slot as usize];
+            let kind = if shader.is_gouraud() { pixel::BatchKind::Gouraud } else { pixel::BatchKind::Lit };
+            let gather = |batch: &mut pixel::LitBatch| match kind {
+                pixel::BatchKind::Lit => p.gather_lit(shader, batch),
+                pixel::BatchKind::Gouraud => p.gather_gouraud(shader, geometry, batch),
+            };
+            if !batch.start(kind) {
+                self.write_lit_batch(batch, bytes, band, non_finite);
+                batch.start(kind);
+            }
+            for r in group {
+                let mut done = 0;
+                while done < r.count {
+                    let take = (r.count - done).min(batch.room() as u32);
+                    batch.queue_run(shader, r.x0 + done, r.y, take as usize);
+                    done += take;
+                    if batch.room() == 0 {
+                        gather(batch);
+                        self.write_lit_batch(batch, bytes, band, non_finite);
+                    }
+                }
+            }
+            gather(batch);
+        }
         self.write_lit_batch(batch, bytes, band, non_finite);
+        // Non-finite pixels reported in row order within the tile, whatever order they were
+        // shaded in.
+        non_finite[reported..].sort_unstable_by_key(|&(x, y)| (y, x));
     }
 
     /// Whether the frame has only the colour image (no AOV, no float layer).

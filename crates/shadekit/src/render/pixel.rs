@@ -162,75 +162,62 @@ impl Prepared<'_> {
         }
     }
 
-    /// Interpolates the pixels `x0 .. x0 + count` of row `py` (all covered by the triangle `s`
-    /// was set up for, which [`Self::lit_per_pixel`]) into the lanes of `batch`, which must
-    /// have room for them. Branch-free per pixel, so the loop runs in SIMD lanes; each pixel
-    /// gets exactly the operations a one-pixel loop would give it.
-    pub fn gather_lit_run(&self, s: &TriangleShader, py: u32, x0: u32, count: usize, batch: &mut LitBatch) {
-        let start = batch.lanes.len;
-        let lanes = start..start + count;
-        assert!(lanes.end <= BATCH, "the caller splits runs to fit the batch");
+    /// Interpolates the lanes queued since the last gather ([`LitBatch::queue_run`]), all
+    /// pixels of the triangle `s` was set up for (which [`Self::lit_per_pixel`]), into the
+    /// batch's lanes. Branch-free per pixel, so the loop runs in SIMD lanes; each pixel gets
+    /// exactly the operations a one-pixel loop would give it.
+    pub fn gather_lit(&self, s: &TriangleShader, batch: &mut LitBatch) {
+        let lanes = batch.queued();
+        if lanes.is_empty() {
+            return;
+        }
         assert!(batch.kind == BatchKind::Lit, "the caller starts a lit batch");
         let m = s.material;
         let zero = Plane { c: Vec3::ZERO, dx: Vec3::ZERO, dy: Vec3::ZERO };
-        let run = LitRun {
+        let triangle = LitTriangle {
             divisor: s.divisor,
             position: s.position.expect("per-pixel lit draws keep their view positions"),
             normal: s.normal.unwrap_or(zero),
             color: s.color.unwrap_or(zero),
-            x0: (x0 - s.origin.0) as i32,
-            y: (py - s.origin.1) as f32,
             sign: if s.back_facing { -1.0 } else { 1.0 },
             face_normal: (s.draw.mode == Mode::Flat || s.normal.is_none()).then_some(s.face.normal),
             material_color: s.color.is_none().then_some(m.color),
             orthographic: self.orthographic,
         };
-        interpolate_run(&run, lanes.clone(), &mut batch.lanes);
-        batch.fill_material(s.draw.material, m, start);
-        batch.lanes.len += count;
-        batch.runs.push((x0, py, count as u32));
+        interpolate_lit(&triangle, &batch.at, lanes.clone(), &mut batch.lanes);
+        batch.fill_material(s.draw.material, m, lanes.start);
+        batch.gathered = lanes.end;
     }
 
-    /// Interpolates the pixels `x0 .. x0 + count` of row `py` of a Gouraud triangle (the lit
-    /// terms of its vertices) into the lanes of `batch` ([`BatchKind::Gouraud`]), which must
-    /// have room for them; as [`Self::gather_lit_run`], branch-free per pixel. `geometry`: also
-    /// the position and normal, which only the AOVs and float layers read.
-    pub fn gather_gouraud_run(
-        &self,
-        s: &TriangleShader,
-        py: u32,
-        x0: u32,
-        count: usize,
-        geometry: bool,
-        batch: &mut LitBatch,
-    ) {
-        let start = batch.lanes.len;
-        let lanes = start..start + count;
-        assert!(lanes.end <= BATCH, "the caller splits runs to fit the batch");
+    /// [`Self::gather_lit`] for a Gouraud triangle: its vertices' lit terms interpolated into
+    /// the lanes of `batch` ([`BatchKind::Gouraud`]). `geometry`: also the position and
+    /// normal, which only the AOVs and float layers read.
+    pub fn gather_gouraud(&self, s: &TriangleShader, geometry: bool, batch: &mut LitBatch) {
+        let lanes = batch.queued();
+        if lanes.is_empty() {
+            return;
+        }
         assert!(batch.kind == BatchKind::Gouraud, "the caller starts a Gouraud batch");
         let terms = *s.gouraud.as_ref().expect("gouraud planes for a gouraud draw");
         // A draw keeps its view positions and normals exactly when something reads them.
         debug_assert_eq!(geometry, s.position.is_some() && s.normal.is_some());
-        let run = GouraudRun {
+        let triangle = GouraudTriangle {
             divisor: s.divisor,
             position: s.position.unwrap_or_default(),
             normal: s.normal.unwrap_or_default(),
             terms,
-            x0: (x0 - s.origin.0) as i32,
-            y: (py - s.origin.1) as f32,
             sign: if s.back_facing { -1.0 } else { 1.0 },
         };
-        let b = &mut batch.lanes;
-        interpolate_gouraud_run(&run, lanes, geometry, b, &mut batch.emissive);
+        interpolate_gouraud_lanes(&triangle, &batch.at, lanes.clone(), geometry, &mut batch.lanes, &mut batch.emissive);
         // The interpolated emitted term overwrote what `fill_material` left there.
         batch.material_from = None;
-        b.len += count;
-        batch.runs.push((x0, py, count as u32));
+        batch.gathered = lanes.end;
     }
 
     /// Lights a full or final [`LitBatch`] (a Gouraud batch is lit already); lane `i`'s sample
     /// is then [`LitBatch::sample`].
     pub fn light_batch(&self, batch: &mut LitBatch) {
+        assert!(batch.is_gathered(), "every queued lane interpolated before lighting");
         if batch.kind == BatchKind::Lit {
             shade_lanes(self.model, &self.lights, &mut batch.lanes);
         }
@@ -261,15 +248,12 @@ impl Prepared<'_> {
     }
 }
 
-/// What the pixels of one row run of a triangle interpolate (uniform over the run).
-struct LitRun {
+/// What the pixels of one triangle interpolate.
+struct LitTriangle {
     divisor: Plane<f32>,
     position: Plane<Vec3>,
     normal: Plane<Vec3>,
     color: Plane<Vec3>,
-    /// The run's first pixel and row, relative to the planes' origin.
-    x0: i32,
-    y: f32,
     /// −1 on back faces: the normal is flipped.
     sign: f32,
     /// Flat: the face normal instead of the normal plane.
@@ -280,28 +264,33 @@ struct LitRun {
 }
 
 simd_dispatch! {
-    /// The position, normal, view vector and base colour of each pixel of a run, into `lanes`
-    /// of `b`. Branch-free per pixel (the choices are selects), so it runs in SIMD lanes with
-    /// the same operations, hence bits, as pixel by pixel.
-    fn interpolate_run(run: &LitRun, lanes: std::ops::Range<usize>, b: &mut Lanes<BATCH>) {
+    /// The position, normal, view vector and base colour of the pixels at `at` in `lanes`,
+    /// into the same lanes of `b`. Branch-free per pixel (the choices are selects), so it runs
+    /// in SIMD lanes with the same operations, hence bits, as pixel by pixel.
+    fn interpolate_lit(t: &LitTriangle, at: &PixelCoords, lanes: std::ops::Range<usize>, b: &mut Lanes<BATCH>) {
         // The common case (smooth normals, the material colour, a perspective camera) without
         // the work of the others.
-        match (run.face_normal, run.material_color, run.orthographic) {
+        match (t.face_normal, t.material_color, t.orthographic) {
             (None, Some(color), false) => {
                 b.base_color.fill(lanes.clone(), color);
-                interpolate::<true>(run, lanes, b);
+                interpolate::<true>(t, at, lanes, b);
             }
-            _ => interpolate::<false>(run, lanes, b),
+            _ => interpolate::<false>(t, at, lanes, b),
         }
     }
 }
 
-/// [`interpolate_run`]'s loop; `SMOOTH_ONLY`: the run has smooth normals, no vertex colours
+/// [`interpolate_lit`]'s loop; `SMOOTH_ONLY`: the triangle has smooth normals, no vertex colours
 /// (the base colour is filled in already) and a perspective camera. It writes through `b` at
 /// indices the assert bounds, which is what lets the compiler vectorise it (separate output
 /// slices would each need a run-time overlap check).
 #[inline(always)]
-fn interpolate<const SMOOTH_ONLY: bool>(run: &LitRun, lanes: std::ops::Range<usize>, b: &mut Lanes<BATCH>) {
+fn interpolate<const SMOOTH_ONLY: bool>(
+    run: &LitTriangle,
+    at: &PixelCoords,
+    lanes: std::ops::Range<usize>,
+    b: &mut Lanes<BATCH>,
+) {
     let (start, n) = (lanes.start, lanes.len());
     assert!(start + n <= BATCH, "lanes within the batch");
     let face = run.face_normal.unwrap_or(Vec3::ZERO);
@@ -309,10 +298,9 @@ fn interpolate<const SMOOTH_ONLY: bool>(run: &LitRun, lanes: std::ops::Range<usi
     let (use_face, use_material, ortho) = (run.face_normal.is_some(), run.material_color.is_some(), run.orthographic);
     // Over lane numbers bounded by BATCH in the loop condition itself: then the compiler drops
     // the arrays' bounds checks, which would otherwise be a second loop exit and leave 1 to 16
-    // pixels of every run (most runs, whole) to a scalar loop.
+    // pixels of every call to a scalar loop.
     for k in start..(start + n).min(BATCH) {
-        let i = k - start;
-        let (x, y) = ((run.x0 + i as i32) as f32, run.y);
+        let (x, y) = (at.x[k], at.y[k]);
         let inv = 1.0 / run.divisor.at(x, y);
         let p = run.position.at(x, y) * inv;
         // The divisor is positive, so the normal's direction needs no division.
@@ -331,41 +319,41 @@ fn interpolate<const SMOOTH_ONLY: bool>(run: &LitRun, lanes: std::ops::Range<usi
     }
 }
 
-/// What the pixels of one row run of a Gouraud triangle interpolate.
-struct GouraudRun {
+/// What the pixels of one Gouraud triangle interpolate.
+struct GouraudTriangle {
     divisor: Plane<f32>,
     position: Plane<Vec3>,
     normal: Plane<Vec3>,
     /// Ambient, diffuse, specular, emitted.
     terms: [Plane<Vec3>; 4],
-    x0: i32,
-    y: f32,
     sign: f32,
 }
 
 simd_dispatch! {
-    /// The four terms (and with `geometry` the position and normal) of each pixel of a Gouraud
-    /// run, into `lanes` of `b` (and `emissive`), in SIMD lanes. (Writing through the two
-    /// structs, at indices the assert bounds, is what lets the compiler vectorise: 18 separate
-    /// output slices would each need a run-time overlap check.)
-    fn interpolate_gouraud_run(
-        run: &GouraudRun,
+    /// The four terms (and with `geometry` the position and normal) of the pixels at `at` in
+    /// `lanes`, of a Gouraud triangle, into the same lanes of `b` (and `emissive`), in SIMD
+    /// lanes. (Writing through the two structs, at indices the assert bounds, is what lets the
+    /// compiler vectorise: 18 separate output slices would each need a run-time overlap check.)
+    fn interpolate_gouraud_lanes(
+        run: &GouraudTriangle,
+        at: &PixelCoords,
         lanes: std::ops::Range<usize>,
         geometry: bool,
         b: &mut Lanes<BATCH>,
         emissive: &mut Soa3<BATCH>,
     ) {
         if geometry {
-            interpolate_gouraud::<true>(run, lanes, b, emissive)
+            interpolate_gouraud::<true>(run, at, lanes, b, emissive)
         } else {
-            interpolate_gouraud::<false>(run, lanes, b, emissive)
+            interpolate_gouraud::<false>(run, at, lanes, b, emissive)
         }
     }
 }
 
 #[inline(always)]
 fn interpolate_gouraud<const GEOMETRY: bool>(
-    run: &GouraudRun,
+    run: &GouraudTriangle,
+    at: &PixelCoords,
     lanes: std::ops::Range<usize>,
     b: &mut Lanes<BATCH>,
     emissive: &mut Soa3<BATCH>,
@@ -375,8 +363,7 @@ fn interpolate_gouraud<const GEOMETRY: bool>(
     let [ta, td, ts, te] = run.terms;
     // Lane numbers bounded in the loop condition, as in `interpolate`.
     for k in start..(start + n).min(BATCH) {
-        let i = k - start;
-        let (x, y) = ((run.x0 + i as i32) as f32, run.y);
+        let (x, y) = (at.x[k], at.y[k]);
         let inv = 1.0 / run.divisor.at(x, y);
         if GEOMETRY {
             b.position.set(k, run.position.at(x, y) * inv);
@@ -398,10 +385,25 @@ pub enum BatchKind {
     Gouraud,
 }
 
+/// Each lane's pixel, relative to the origin of its triangle's planes (whole numbers, as f32:
+/// what the planes are evaluated at).
+struct PixelCoords {
+    x: [f32; BATCH],
+    y: [f32; BATCH],
+}
+
 /// Up to [`BATCH`] pixels waiting for their lighting, as lanes.
+///
+/// Pixels come in as row runs ([`LitBatch::queue_run`]), whose lanes get their coordinates;
+/// then one gather ([`Prepared::gather_lit`], [`Prepared::gather_gouraud`]) interpolates all
+/// the lanes queued since the last, which belong to one triangle: a triangle's runs of a tile
+/// are queued together, so the interpolation fills whole vectors even where the runs are short.
 pub struct LitBatch {
     pub kind: BatchKind,
     pub lanes: Lanes<BATCH>,
+    at: PixelCoords,
+    /// Lanes `gathered..lanes.len` are queued and not yet interpolated.
+    gathered: usize,
     /// Each lane's emitted term (its material's).
     emissive: Soa3<BATCH>,
     /// The row runs the lanes came from, in lane order: `(x0, y, count)`.
@@ -416,6 +418,8 @@ impl Default for LitBatch {
         LitBatch {
             kind: BatchKind::Lit,
             lanes: Lanes::default(),
+            at: PixelCoords { x: [0.0; BATCH], y: [0.0; BATCH] },
+            gathered: 0,
             emissive: Soa3::ZERO,
             runs: Vec::with_capacity(BATCH),
             material_from: None,
@@ -451,8 +455,34 @@ impl LitBatch {
         self.material_from = Some((index, start));
     }
 
+    /// Queues the pixels `x0 .. x0 + count` of row `py`, all covered by the triangle `s` was
+    /// set up for; the batch must have room for them, and every lane queued since the last
+    /// gather must be of the same triangle.
+    pub fn queue_run(&mut self, s: &TriangleShader, x0: u32, py: u32, count: usize) {
+        let start = self.lanes.len;
+        assert!(start + count <= BATCH, "the caller splits runs to fit the batch");
+        let (x, y) = ((x0 - s.origin.0) as i32, (py - s.origin.1) as f32);
+        for k in start..(start + count).min(BATCH) {
+            self.at.x[k] = (x + (k - start) as i32) as f32;
+            self.at.y[k] = y;
+        }
+        self.lanes.len += count;
+        self.runs.push((x0, py, count as u32));
+    }
+
+    /// The lanes queued and not yet gathered.
+    fn queued(&self) -> std::ops::Range<usize> {
+        self.gathered..self.lanes.len
+    }
+
+    /// Whether every queued lane has been gathered (the batch can be lit).
+    pub fn is_gathered(&self) -> bool {
+        self.gathered == self.lanes.len
+    }
+
     pub fn clear(&mut self) {
         self.lanes.len = 0;
+        self.gathered = 0;
         self.runs.clear();
     }
 
