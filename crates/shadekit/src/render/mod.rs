@@ -110,17 +110,21 @@ struct QueuedRun {
 const NO_SLOT: u32 = u32::MAX;
 
 /// How many values at the start of `row` equal the first (`row` is not empty). Compares
-/// sixteen at a time, which compiles to SIMD compares.
+/// sixteen at a time into a bit mask (SIMD compares) and counts the mask's trailing zeros, so
+/// a short run costs one chunk, not a scalar loop over its values.
 #[inline]
 fn run_length(row: &[u32]) -> usize {
     let first = row[0];
     let mut n = 0;
     for chunk in row.chunks_exact(16) {
-        if chunk.iter().fold(true, |all, &t| all & (t == first)) {
-            n += 16;
-        } else {
-            break;
+        let mut differs = 0u32;
+        for (j, &t) in chunk.iter().enumerate() {
+            differs |= ((t != first) as u32) << j;
         }
+        if differs != 0 {
+            return n + differs.trailing_zeros() as usize;
+        }
+        n += 16;
     }
     n + row[n..].iter().take_while(|&&t| t == first).count()
 }

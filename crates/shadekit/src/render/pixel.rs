@@ -386,11 +386,15 @@ pub enum BatchKind {
 }
 
 /// Each lane's pixel, relative to the origin of its triangle's planes (whole numbers, as f32:
-/// what the planes are evaluated at).
+/// what the planes are evaluated at). [`QUEUE_CHUNK`] lanes longer than a batch, so that a
+/// run is written in whole chunks.
 struct PixelCoords {
-    x: [f32; BATCH],
-    y: [f32; BATCH],
+    x: [f32; BATCH + QUEUE_CHUNK],
+    y: [f32; BATCH + QUEUE_CHUNK],
 }
+
+/// Lanes [`LitBatch::queue_run`] writes at a time.
+const QUEUE_CHUNK: usize = 8;
 
 /// Up to [`BATCH`] pixels waiting for their lighting, as lanes.
 ///
@@ -418,7 +422,7 @@ impl Default for LitBatch {
         LitBatch {
             kind: BatchKind::Lit,
             lanes: Lanes::default(),
-            at: PixelCoords { x: [0.0; BATCH], y: [0.0; BATCH] },
+            at: PixelCoords { x: [0.0; BATCH + QUEUE_CHUNK], y: [0.0; BATCH + QUEUE_CHUNK] },
             gathered: 0,
             emissive: Soa3::ZERO,
             runs: Vec::with_capacity(BATCH),
@@ -462,9 +466,16 @@ impl LitBatch {
         let start = self.lanes.len;
         assert!(start + count <= BATCH, "the caller splits runs to fit the batch");
         let (x, y) = ((x0 - s.origin.0) as i32, (py - s.origin.1) as f32);
-        for k in start..(start + count).min(BATCH) {
-            self.at.x[k] = (x + (k - start) as i32) as f32;
-            self.at.y[k] = y;
+        // Whole chunks (fixed-size loops, a few vector stores each); the lanes written past
+        // the run are not queued, and the next run or nothing reads them.
+        for c in (0..count).step_by(QUEUE_CHUNK) {
+            let lanes = start + c..start + c + QUEUE_CHUNK;
+            let xs: &mut [f32; QUEUE_CHUNK] = (&mut self.at.x[lanes.clone()]).try_into().expect("a whole chunk");
+            let ys: &mut [f32; QUEUE_CHUNK] = (&mut self.at.y[lanes]).try_into().expect("a whole chunk");
+            for j in 0..QUEUE_CHUNK {
+                xs[j] = (x + (c + j) as i32) as f32;
+                ys[j] = y;
+            }
         }
         self.lanes.len += count;
         self.runs.push((x0, py, count as u32));
