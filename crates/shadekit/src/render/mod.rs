@@ -129,6 +129,34 @@ fn run_length(row: &[u32]) -> usize {
     n + row[n..].iter().take_while(|&&t| t == first).count()
 }
 
+/// `dst.copy_from_slice(src)` for the few dozen bytes of a run, inline: two overlapping
+/// fixed-size copies per size class instead of a call to `memcpy`, whose entry costs more
+/// than such a copy.
+#[inline]
+fn copy_short(dst: &mut [u8], src: &[u8]) {
+    assert_eq!(dst.len(), src.len());
+    let n = src.len();
+    // The first and the last `K` bytes (K ≤ n ≤ 2K): together all of them.
+    macro_rules! two {
+        ($k:expr) => {{
+            const K: usize = $k;
+            let head: [u8; K] = src[..K].try_into().expect("K bytes");
+            let tail: [u8; K] = src[n - K..].try_into().expect("K bytes");
+            dst[..K].copy_from_slice(&head);
+            dst[n - K..].copy_from_slice(&tail);
+        }};
+    }
+    match n {
+        0 => {}
+        1..=3 => dst.copy_from_slice(src),
+        4..=7 => two!(4),
+        8..=15 => two!(8),
+        16..=31 => two!(16),
+        32..=63 => two!(32),
+        _ => dst.copy_from_slice(src),
+    }
+}
+
 /// The EXR's float layers besides depth: the final colour, the four terms, the normal.
 const FLOAT_LAYERS: [(&str, &[&str]); 6] = [
     ("rgb", &["R", "G", "B"]),
@@ -441,10 +469,15 @@ impl<'s> Renderer<'s> {
             let bytes = &*bytes;
             for (first, x0, y, count) in batch.runs() {
                 let row = (y - band.y0) as usize * stride + x0 as usize;
-                band.color[row * 3..(row + count) * 3].copy_from_slice(bytes.run(first..first + count));
-                for (i, &finite) in bytes.finite[first..first + count].iter().enumerate() {
-                    if !finite {
-                        non_finite.push((x0 + i as u32, y));
+                copy_short(&mut band.color[row * 3..(row + count) * 3], bytes.run(first..first + count));
+            }
+            // Lanes with a non-finite sum are rare: found by one pass over the batch.
+            if !bytes.finite[..batch.len()].iter().fold(true, |all, &f| all & f) {
+                for (first, x0, y, count) in batch.runs() {
+                    for (i, &finite) in bytes.finite[first..first + count].iter().enumerate() {
+                        if !finite {
+                            non_finite.push((x0 + i as u32, y));
+                        }
                     }
                 }
             }
@@ -497,7 +530,18 @@ impl<'s> Renderer<'s> {
 
 #[cfg(test)]
 mod tests {
-    use super::run_length;
+    use super::{copy_short, run_length};
+
+    #[test]
+    fn copy_short_copies_every_length() {
+        let src: Vec<u8> = (0..200u32).map(|i| (i * 7 + 3) as u8).collect();
+        for n in 0..=200 {
+            let mut dst = vec![0u8; n + 2];
+            copy_short(&mut dst[1..n + 1], &src[..n]);
+            assert_eq!(&dst[1..n + 1], &src[..n], "length {n}");
+            assert_eq!((dst[0], dst[n + 1]), (0, 0), "length {n}: nothing outside written");
+        }
+    }
 
     #[test]
     fn run_length_counts_the_leading_equal_values() {
