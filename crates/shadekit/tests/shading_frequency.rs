@@ -102,7 +102,11 @@ fn lambert(n: DVec3, world: &DMat4) -> f64 {
 }
 
 fn compare(shading: Shading, perspective: bool, expected: impl Fn([f64; 3]) -> f64) -> usize {
-    let s = scene(shading, perspective, true);
+    compare_scene(&scene(shading, perspective, true), shading, perspective, expected)
+}
+
+fn compare_scene(s: &Scene, shading: Shading, perspective: bool, expected: impl Fn([f64; 3]) -> f64) -> usize {
+    let s = s.clone();
     let frame = render(&s, &RenderOptions::default()).unwrap();
     let mut checked = 0;
     for y in 0..H {
@@ -126,6 +130,66 @@ fn gouraud_interpolates_the_vertex_colours() {
     let world = DMat4::IDENTITY;
     let vertex = normals().map(|n| lambert(n, &world));
     compare(Shading::Gouraud, false, |b| b[0] * vertex[0] + b[1] * vertex[1] + b[2] * vertex[2]);
+}
+
+#[test]
+fn gouraud_back_faces_interpolate_the_colours_of_the_negated_normals() {
+    // The triangle turned half a turn about Y shows the camera its back; double-sided, its
+    // vertices are lit with their normals negated (SHADING.md §S).
+    let mut s = scene(Shading::Gouraud, false, true);
+    s.materials[0].side = Side::Double;
+    s.objects[0].matrix = DMat4::from_rotation_y(std::f64::consts::PI);
+    let world = s.objects[0].matrix;
+    let vertex = normals().map(|n| lambert(-n, &world));
+    assert!(vertex.iter().all(|&v| v > 0.3), "the negated normals face the light: {vertex:?}");
+    compare_scene(&s, Shading::Gouraud, false, |b| b[0] * vertex[0] + b[1] * vertex[1] + b[2] * vertex[2]);
+}
+
+#[test]
+fn a_gouraud_vertex_shared_by_a_front_and_a_back_face_is_lit_for_both() {
+    // A quad folded along its diagonal past the view direction: one triangle faces the camera,
+    // the other shows its back, and they share two vertices. Rendered as one mesh it must give
+    // the picture of the two triangles as separate meshes (no vertex shared).
+    let positions =
+        [Vec3::new(-0.8, -0.8, 0.0), Vec3::new(0.8, 0.8, 0.0), Vec3::new(-0.8, 0.8, 0.0), Vec3::new(0.7, -0.7, -0.9)];
+    let normals =
+        [Vec3::new(-0.3, 0.2, 1.0), Vec3::new(0.4, 0.1, 1.0), Vec3::new(0.0, 0.6, 1.0), Vec3::new(0.5, -0.4, -1.0)]
+            .map(|n| n.normalize());
+    // (0, 1, 2) is counter-clockwise on screen (front), (0, 1, 3) clockwise (back).
+    let triangles = [[0u32, 1, 2], [0, 1, 3]];
+    let picture = |meshes: Vec<Mesh>| {
+        let mut s = scene(Shading::Gouraud, false, true);
+        s.materials[0].side = Side::Double;
+        s.geometries.clear();
+        s.objects.clear();
+        for (i, mesh) in meshes.into_iter().enumerate() {
+            s.geometries.push(mesh);
+            s.objects.push(Node::mesh(i, 0, DMat4::IDENTITY));
+        }
+        render(&s, &RenderOptions::default()).unwrap()
+    };
+    let shared = picture(vec![Mesh {
+        positions: positions.to_vec(),
+        normals: Some(normals.to_vec()),
+        indices: triangles.concat(),
+        ..Default::default()
+    }]);
+    let separate = picture(
+        triangles
+            .iter()
+            .map(|t| Mesh {
+                positions: t.iter().map(|&i| positions[i as usize]).collect(),
+                normals: Some(t.iter().map(|&i| normals[i as usize]).collect()),
+                indices: vec![0, 1, 2],
+                ..Default::default()
+            })
+            .collect(),
+    );
+    // Near each triangle's centroid (the back one lit by its third vertex's negated normal).
+    for (x, y) in [(23, 23), (39, 39)] {
+        assert!(shared.pixel(x, y).iter().any(|&c| c > 40), "pixel ({x}, {y}) unlit: {:?}", shared.pixel(x, y));
+    }
+    assert!(shared.color == separate.color, "shared vertices change the picture");
 }
 
 #[test]

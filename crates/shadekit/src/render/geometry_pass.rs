@@ -1,9 +1,11 @@
-//! The per-frame geometry work: vertex stage, per-vertex lighting for Gouraud draws, triangle
-//! setup, and the per-face data of flat shading.
+//! The per-frame geometry work: vertex stage, triangle setup, per-vertex lighting for Gouraud
+//! draws, and the per-face data of flat shading.
 //!
 //! Draws run in parallel; each keeps its triangles in index order, and the results are
 //! concatenated in draw order, so the triangle list — and with it the image — does not depend
-//! on the number of threads.
+//! on the number of threads. Gouraud vertices are lit after set-up, and only those that a kept
+//! triangle uses, per side: the others (behind the mesh, off screen) no pixel reads — for a
+//! closed mesh, half its vertices.
 
 use super::prepare::{Draw, Mode, Prepared};
 use crate::raster::setup::{setup_projected, setup_triangle, DrawSetup, RasterTriangle, Viewport};
@@ -14,6 +16,7 @@ use crate::shading::lanes::{shade_lanes, Lanes, BATCH};
 use crate::shading::{shade, Components, SurfacePoint};
 use glam::Vec3;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Vertex results of one draw.
 #[derive(Default)]
@@ -24,9 +27,14 @@ pub struct DrawVertices {
     pub out: VertexOutput,
     /// Per-vertex base colour (material colour ⊙ vertex colour); `None`: the material colour.
     pub base_color: Option<Vec<Vec3>>,
-    /// Gouraud: lighting evaluated at each vertex with its normal (front) and negated (back).
+    /// Gouraud: lighting evaluated at each vertex with its normal (front) and negated (back),
+    /// at the vertices a set-up triangle of that side uses (the others hold stale values, which
+    /// no pixel reads).
     pub gouraud_front: Option<Vec<VertexLight>>,
     pub gouraud_back: Option<Vec<VertexLight>>,
+    /// Gouraud: which vertices the set-up triangles of each side use, marked during set-up.
+    used_front: Vec<AtomicBool>,
+    used_back: Vec<AtomicBool>,
 }
 
 /// The lit terms of a Gouraud vertex (the emitted term is the material's, the same at every
@@ -68,6 +76,8 @@ impl GeometryPass {
 /// Triangles per set-up work item. Clipping turns one triangle into at most 7, so a chunk's
 /// raster triangles stay within [`MAX_CHUNK_LEN`].
 pub const SETUP_CHUNK: usize = 8192;
+/// Vertices per work item of the Gouraud vertex lighting.
+const LIGHT_CHUNK: usize = 4096;
 const _: () = assert!(SETUP_CHUNK * 7 <= MAX_CHUNK_LEN);
 
 pub fn view_vector(orthographic: bool, p: Vec3) -> Vec3 {
@@ -110,47 +120,79 @@ impl Prepared<'_> {
             // three.js multiplies by the default generic attribute (0, 0, 0): black.
             None => vec![Vec3::ZERO; positions.len()],
         });
-        // The sides a Gouraud draw lights, in the last frame's buffers where it had them.
+        // The sides a Gouraud draw lights: nothing marked yet (set-up marks what it keeps).
+        let lit_side = |not: Side| draw.mode == Mode::Gouraud && draw.side != not;
+        let unmark = |used: &mut Vec<AtomicBool>, lit: bool| {
+            used.clear();
+            if lit {
+                used.resize_with(positions.len(), || AtomicBool::new(false));
+            }
+        };
+        unmark(&mut verts.used_front, lit_side(Side::Back));
+        unmark(&mut verts.used_back, lit_side(Side::Front));
+    }
+
+    /// The lighting of a Gouraud draw's vertices that set-up marked, per side, into the last
+    /// frame's buffers where it had them.
+    fn light_vertices(&self, draw: &Draw, verts: &mut DrawVertices) {
         let lit_side = |not: Side| draw.mode == Mode::Gouraud && draw.side != not;
         let mut front = lit_side(Side::Back).then(|| verts.gouraud_front.take().unwrap_or_default());
         let mut back = lit_side(Side::Front).then(|| verts.gouraud_back.take().unwrap_or_default());
         if draw.mode == Mode::Gouraud {
+            let m = self.vertex_transform(draw);
+            let positions = &draw.mesh.positions;
             let material = &self.materials[draw.material];
-            let normals = normals.expect("gouraud draws have normals");
+            let normals = draw.mesh.normals.as_deref().expect("gouraud draws have normals");
             let out = &verts.out;
             let view_point = |i: usize| match &out.view_normal {
                 Some(stored) => (out.view_position[i], stored[i]),
                 None => (m.view_position(positions[i]), m.view_normal(normals[i])),
             };
-            // Lit in batches of lanes, as the pixels are: the same kernel, the same bits.
-            let eval = |sign: f32, lit: &mut Vec<VertexLight>| {
+            // Lit in batches of lanes, as the pixels are: the same kernel, the same bits. Each
+            // work item takes a range of vertices and lights the marked ones.
+            let eval = |sign: f32, lit: &mut Vec<VertexLight>, used: &[AtomicBool]| {
                 refill(lit, positions.len(), VertexLight::default());
-                lit.par_chunks_mut(BATCH).enumerate().for_each(|(c, out)| {
-                    let mut lanes = Lanes::<BATCH>::default();
-                    for (k, i) in (c * BATCH..c * BATCH + out.len()).enumerate() {
-                        let (position, normal) = view_point(i);
-                        let point = SurfacePoint {
-                            position,
-                            normal: normal * sign,
-                            view: view_vector(self.orthographic, position),
-                            base_color: self.base_color(draw, verts, i as u32),
+                lit.par_chunks_mut(LIGHT_CHUNK).zip(used.par_chunks(LIGHT_CHUNK)).enumerate().for_each(
+                    |(c, (out, used))| {
+                        let mut lanes = Lanes::<BATCH>::default();
+                        let mut vertex_of = [0usize; BATCH];
+                        let flush = |lanes: &mut Lanes<BATCH>, vertex_of: &[usize; BATCH], out: &mut [VertexLight]| {
+                            shade_lanes(self.model, &self.lights, lanes);
+                            for (k, &j) in vertex_of[..lanes.len].iter().enumerate() {
+                                let (ambient, diffuse, specular) =
+                                    (lanes.ambient.get(k), lanes.diffuse.get(k), lanes.specular.get(k));
+                                out[j] = VertexLight { ambient, diffuse, specular };
+                            }
+                            lanes.len = 0;
                         };
-                        let lane = lanes.push(material, &point);
-                        debug_assert_eq!(lane, k);
-                    }
-                    shade_lanes(self.model, &self.lights, &mut lanes);
-                    for (k, o) in out.iter_mut().enumerate() {
-                        let (ambient, diffuse, specular) =
-                            (lanes.ambient.get(k), lanes.diffuse.get(k), lanes.specular.get(k));
-                        *o = VertexLight { ambient, diffuse, specular };
-                    }
-                });
+                        for (j, used) in used.iter().enumerate() {
+                            if !used.load(Ordering::Relaxed) {
+                                continue;
+                            }
+                            let i = c * LIGHT_CHUNK + j;
+                            let (position, normal) = view_point(i);
+                            let point = SurfacePoint {
+                                position,
+                                normal: normal * sign,
+                                view: view_vector(self.orthographic, position),
+                                base_color: self.base_color(draw, verts, i as u32),
+                            };
+                            vertex_of[lanes.push(material, &point)] = j;
+                            if lanes.is_full() {
+                                flush(&mut lanes, &vertex_of, out);
+                            }
+                        }
+                        if lanes.len > 0 {
+                            flush(&mut lanes, &vertex_of, out);
+                        }
+                    },
+                );
             };
             if let Some(lit) = &mut front {
-                eval(1.0, lit);
+                eval(1.0, lit, &verts.used_front);
             }
             if let Some(lit) = &mut back {
-                eval(-1.0, lit);
+                eval(-1.0, lit, &verts.used_back);
             }
         }
         (verts.gouraud_front, verts.gouraud_back) = (front, back);
@@ -192,10 +234,12 @@ impl Prepared<'_> {
         let setup =
             DrawSetup { viewport: &viewport, cull: draw.cull(), mirrored: draw.mirrored, draw: draw_index as u32 };
         let indices = &draw.mesh.indices[draw.first_index + range.start * 3..draw.first_index + range.end * 3];
+        let marks = draw.mode == Mode::Gouraud;
         for (t, idx) in indices.chunks_exact(3).enumerate() {
             let idx = [idx[0], idx[1], idx[2]];
             let triangle = (range.start + t) as u32;
             let screen = idx.map(|i| &verts.out.screen[i as usize]);
+            let kept = tris.len();
             if screen.iter().all(|v| v.inside()) {
                 setup_projected(screen, &setup, triangle, tris);
             } else {
@@ -203,6 +247,15 @@ impl Prepared<'_> {
                 let transform = self.vertex_transform(draw);
                 let clip = idx.map(|i| transform.clip_position(draw.mesh.positions[i as usize]));
                 setup_triangle(clip, &setup, triangle, tris);
+            }
+            if marks && tris.len() > kept {
+                // Its pixels will read these vertices' lighting, of the side it shows (every
+                // piece of a clipped triangle has the original's side). A relaxed store: all
+                // stores write `true`, so the marks do not depend on the threads' order.
+                let used = if tris[kept].back_facing() { &verts.used_back } else { &verts.used_front };
+                for i in idx {
+                    used[i as usize].store(true, Ordering::Relaxed);
+                }
             }
         }
     }
@@ -246,6 +299,8 @@ impl Prepared<'_> {
                 tris
             })
             .collect();
+        // Gouraud vertices are lit once set-up has marked the ones its triangles use.
+        self.draws.par_iter().zip(&mut vertices).for_each(|(d, v)| self.light_vertices(d, v));
         GeometryPass { vertices, triangles: Chunked::new(chunks) }
     }
 }
