@@ -7,33 +7,45 @@
 //! branches that depend on the value, so a loop over lanes vectorises and each lane gives the
 //! scalar function's result.
 //!
-//! Both evaluate in f64 and round once to f32: `pow(x, y) = 2^(y·log2 x)` with log2 from the
-//! `atanh` series on `s = (m − 1)/(m + 1)`, `m ∈ [√½, √2)`, and 2^t from `2^round(t)` times a
-//! Taylor polynomial of `e^(f·ln 2)`, `|f| ≤ ½`. The f64 result is within ~3e-13 (relative) of
-//! the exact value, so the f32 is the correctly rounded one except when the exact value lies
-//! within that distance of a rounding boundary — as for glibc's (not always correctly rounded)
-//! `powf`, whose results these match on all but a tiny fraction of inputs (see the tests).
+//! Both evaluate in f64 and round once to f32: `pow(x, y) = 2^(y·log2 x)` with log2 from a
+//! polynomial fit to the `atanh` series on `s = (m − 1)/(m + 1)`, `m ∈ [√½, √2)`, and 2^t from
+//! `2^round(t)` times a polynomial fit to `e^(f·ln 2)`, `|f| ≤ ½`. The f64 result is within
+//! ~1e-13 (relative, for exponents up to a few hundred) of the exact value, so the f32 is the
+//! correctly rounded one except when the exact value lies within that distance of a rounding
+//! boundary — as for glibc's (not always correctly rounded) `powf`, whose results these match
+//! on all but a tiny fraction of inputs (see the tests).
 
-/// `1/k!` for k = 0..=10: the Taylor coefficients of `e^r` (|r| ≤ ln2/2 ≈ 0.347, so the
-/// omitted terms are < 2.3e-13 of the result).
-const EXP_TAYLOR: [f64; 11] = [
+/// `e^r ≈ 1 + r·q(r)` on |r| ≤ ln2/2 ≈ 0.347, lowest degree first: `q` is a Chebyshev fit of
+/// degree 8 to `(e^r − 1)/r` (computed with mpmath's `chebyfit` at 40 digits by
+/// `scripts/fit-transcendental.py`, rounded to f64). Evaluated in f64, the result is within
+/// 4e-14 (relative) of `e^r`, a tenth of the degree-10 Taylor polynomial's error with one
+/// term fewer.
+const EXP_POLY: [f64; 10] = [
     1.0,
     1.0,
-    1.0 / 2.0,
-    1.0 / 6.0,
-    1.0 / 24.0,
-    1.0 / 120.0,
-    1.0 / 720.0,
-    1.0 / 5040.0,
-    1.0 / 40320.0,
-    1.0 / 362880.0,
-    1.0 / 3628800.0,
+    0.49999999999797934,
+    0.16666666666648303,
+    0.041666666890957,
+    0.008333333353717156,
+    0.0013888821677630362,
+    0.0001984120875699232,
+    2.4876164022625967e-05,
+    2.7625102005388108e-06,
 ];
 
-/// `2/(2k + 1)` for k = 0..=8: `ln m = Σ 2·s^(2k+1)/(2k + 1)` (|s| ≤ 0.1716, so the omitted
-/// terms are < 4e-16 of the result).
-const LN_ATANH: [f64; 9] =
-    [2.0, 2.0 / 3.0, 2.0 / 5.0, 2.0 / 7.0, 2.0 / 9.0, 2.0 / 11.0, 2.0 / 13.0, 2.0 / 15.0, 2.0 / 17.0];
+/// `ln m = s·P(s²)` with `s = (m − 1)/(m + 1)`, |s| ≤ 0.1716, lowest degree first: `P` is a
+/// Chebyshev fit of degree 6 to `2·atanh(s)/s` (the series `Σ 2·s^(2k)/(2k + 1)`; same
+/// script). log2 evaluated in f64 with it is within 1.2e-15 (absolute) of the exact value, as
+/// with nine terms of the series.
+const LN_POLY: [f64; 7] = [
+    2.0000000000000004,
+    0.6666666666655292,
+    0.40000000061741614,
+    0.2857141602110767,
+    0.22223434547517906,
+    0.18121934431215214,
+    0.16837659970680488,
+];
 
 const LOG2_E: f64 = std::f64::consts::LOG2_E;
 const LN_2: f64 = std::f64::consts::LN_2;
@@ -68,8 +80,8 @@ fn log2_positive(x: f64) -> f64 {
     let ef = f64::from_bits(ROUND_MAGIC_BITS.wrapping_add(e)) - ROUND_MAGIC;
     let s = (m - 1.0) / (m + 1.0);
     let s2 = s * s;
-    let mut poly = LN_ATANH[8];
-    for &c in LN_ATANH[..8].iter().rev() {
+    let mut poly = LN_POLY[6];
+    for &c in LN_POLY[..6].iter().rev() {
         poly = poly * s2 + c;
     }
     ef + s * poly * LOG2_E
@@ -82,8 +94,8 @@ fn exp2_in_range(t: f64) -> f64 {
     let n = rounded - ROUND_MAGIC; // round(t), ties to even
     let f = t - n; // exact, |f| ≤ ½
     let r = f * LN_2;
-    let mut poly = EXP_TAYLOR[10];
-    for &c in EXP_TAYLOR[..10].iter().rev() {
+    let mut poly = EXP_POLY[9];
+    for &c in EXP_POLY[..9].iter().rev() {
         poly = poly * r + c;
     }
     // 2^n from its exponent field: the low bits of `rounded` hold n (two's complement).
@@ -147,6 +159,23 @@ mod tests {
     /// Distance in f32 units in the last place between two finite non-negative values.
     fn ulps(a: f32, b: f32) -> u32 {
         a.to_bits().abs_diff(b.to_bits())
+    }
+
+    #[test]
+    fn the_f64_log2_and_exp2_are_within_their_stated_errors() {
+        // Against libm's f64 functions (accurate to about an f64 ulp): the polynomials' own
+        // errors are 1.2e-15 (log2, absolute) and 4e-14 (exp2, relative), plus rounding.
+        let mut worst = (0.0f64, 0.0f64);
+        for x in samples(100_000, 1e-6, 1000.0, 11).chain(samples(20_000, 0.5, 2.0, 12)) {
+            let x = x as f64;
+            worst.0 = worst.0.max((log2_positive(x) - x.log2()).abs());
+        }
+        for t in samples(100_000, -150.0, 150.0, 13).chain(samples(20_000, -1.0, 1.0, 14)) {
+            let t = t as f64;
+            worst.1 = worst.1.max((exp2_in_range(t) / t.exp2() - 1.0).abs());
+        }
+        assert!(worst.0 < 3e-15, "log2 off by {:e}", worst.0);
+        assert!(worst.1 < 6e-14, "exp2 off by {:e} (relative)", worst.1);
     }
 
     #[test]
