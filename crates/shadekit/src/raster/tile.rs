@@ -185,6 +185,36 @@ crate::shading::lanes::simd_dispatch! {
             let dz = spans.step_x[0] as f64 * z[0] + spans.step_x[1] as f64 * z[1] + spans.step_x[2] as f64 * z[2];
             // The spans' offsets are from this column of the tile.
             let origin = (spans.x0 - rect[0]) as usize;
+            if spans.x1 - spans.x0 < DEPTH_CHUNK as u32 {
+                // Narrow (most triangles of a big mesh): no span ends by division; each row's
+                // one or two chunks test the edge functions pixel by pixel (the condition the
+                // spans solve for), in vector lanes.
+                let last = origin + (spans.x1 - spans.x0) as usize;
+                let mut e = spans.row;
+                for py in spans.y0..=spans.y1 {
+                    let z_row = e[0] as f64 * z[0] + e[1] as f64 * z[1] + e[2] as f64 * z[2];
+                    let row = (py - rect[1]) as usize * stride;
+                    for c in (origin / DEPTH_CHUNK * DEPTH_CHUNK..=last).step_by(DEPTH_CHUNK) {
+                        let at = row + c..row + c + DEPTH_CHUNK;
+                        let d: &mut [f32; DEPTH_CHUNK] = (&mut depth[at.clone()]).try_into().expect("a whole chunk");
+                        let v: &mut [u32; DEPTH_CHUNK] = (&mut visible[at]).try_into().expect("a whole chunk");
+                        for j in 0..DEPTH_CHUNK {
+                            let column = c + j;
+                            let i = column as i64 - origin as i64;
+                            let inside = |k: usize| e[k] + spans.step_x[k] * i >= spans.bias[k];
+                            let covered = (column >= origin) & (column <= last) & inside(0) & inside(1) & inside(2);
+                            let z = (z_row + dz * i as f64) as f32;
+                            let pass = covered & (z <= d[j]);
+                            d[j] = if pass { z } else { d[j] };
+                            v[j] = if pass { position } else { v[j] };
+                        }
+                    }
+                    for (r, step) in e.iter_mut().zip(spans.step_y) {
+                        *r += step;
+                    }
+                }
+                continue;
+            }
             spans.for_each(|py, lo, hi, e| {
                 let z_row = e[0] as f64 * z[0] + e[1] as f64 * z[1] + e[2] as f64 * z[2];
                 let row = (py - rect[1]) as usize * stride;
