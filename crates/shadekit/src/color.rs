@@ -50,16 +50,20 @@ pub fn quantize_u8(c: f32) -> u8 {
 /// monotonic; the tests check this exhaustively around every threshold, where a last-bit
 /// wiggle of `powf` could otherwise matter.
 pub struct SrgbBytes {
-    /// `thresholds[b]`: the smallest value of byte b + 1; `thresholds[255] = ∞`.
+    /// `thresholds[b]`: the smallest value of byte b + 1; `thresholds[255] = ∞` (what the
+    /// buckets are made of; kept for the tests).
+    #[cfg(test)]
     thresholds: [f32; 256],
-    /// The byte at the start of each bucket of 2¹⁶ f32 bit patterns below 1.0. A bucket spans
-    /// 1/128 of an octave, where the encoded value moves by less than one byte (at most 0.88
-    /// of one, just below 1.0), so it holds at most one threshold and a lookup is one compare.
-    /// (u32, not u8: SIMD gathers load 32-bit elements.)
-    bucket_start: Box<[u32; BUCKETS]>,
+    /// Per bucket of 2¹⁶ f32 bit patterns below 1.0: the byte at its start, and in the high
+    /// half the bits of that byte's threshold (`thresholds[start]`), so that a lookup is one
+    /// load (in SIMD lanes, one 64-bit gather instead of two dependent 32-bit ones). A bucket
+    /// spans 1/128 of an octave, where the encoded value moves by less than one byte (at most
+    /// 0.88 of one, just below 1.0), so it holds at most one threshold and a lookup is one
+    /// compare.
+    buckets: Box<[u64; BUCKETS]>,
 }
 
-/// f32 bit patterns per bucket of [`SrgbBytes::bucket_start`].
+/// f32 bit patterns per bucket of [`SrgbBytes::buckets`].
 const BUCKET_SHIFT: u32 = 16;
 /// Buckets below 1.0.
 const BUCKETS: usize = (0x3F80_0000u32 >> BUCKET_SHIFT) as usize;
@@ -89,11 +93,17 @@ impl SrgbBytes {
             }
             *t = f32::from_bits(lo);
         }
-        let mut bucket_start = Box::new([0u32; BUCKETS]);
-        for (k, start) in bucket_start.iter_mut().enumerate() {
-            *start = thresholds.partition_point(|&t| t <= f32::from_bits((k as u32) << BUCKET_SHIFT)) as u32;
+        let mut buckets = Box::new([0u64; BUCKETS]);
+        for (k, bucket) in buckets.iter_mut().enumerate() {
+            // At most 255: thresholds[255] = ∞ is never ≤ a bucket's start.
+            let start = thresholds.partition_point(|&t| t <= f32::from_bits((k as u32) << BUCKET_SHIFT));
+            *bucket = (thresholds[start].to_bits() as u64) << 32 | start as u64;
         }
-        SrgbBytes { thresholds, bucket_start }
+        SrgbBytes {
+            #[cfg(test)]
+            thresholds,
+            buckets,
+        }
     }
 
     /// `quantize_u8(linear_to_srgb(c))` for a finite `c`. Branch-free, so a loop over
@@ -102,9 +112,9 @@ impl SrgbBytes {
     pub fn byte(&self, c: f32) -> u8 {
         // Negative values, NaN and values ≥ 1 land past the last bucket; the selects below
         // give them their bytes.
-        let bucket = ((c.to_bits() >> BUCKET_SHIFT) as usize).min(BUCKETS - 1);
-        let start = self.bucket_start[bucket].min(255);
-        let b = (start + (self.thresholds[start as usize] <= c) as u32) as u8;
+        let bucket = self.buckets[((c.to_bits() >> BUCKET_SHIFT) as usize).min(BUCKETS - 1)];
+        let (start, threshold) = (bucket as u32, f32::from_bits((bucket >> 32) as u32));
+        let b = (start + (threshold <= c) as u32) as u8;
         // Zero, negative values and NaN encode to ≤ 0 (or are written black by the caller).
         let b = if c >= 1.0 { 255 } else { b };
         if c > 0.0 {
@@ -178,8 +188,9 @@ mod tests {
     fn each_bucket_of_the_byte_table_holds_at_most_one_threshold() {
         // What makes the one-compare lookup exact.
         let table = SrgbBytes::get();
-        for (k, &start) in table.bucket_start.iter().enumerate() {
-            let start = start as u8;
+        for (k, &bucket) in table.buckets.iter().enumerate() {
+            let start = bucket as u32 as u8;
+            assert_eq!((bucket >> 32) as u32, table.thresholds[start as usize].to_bits(), "bucket {k}");
             let end = f32::from_bits(((k as u32 + 1) << BUCKET_SHIFT) - 1);
             let second = table.thresholds.get(start as usize + 1).copied().unwrap_or(f32::INFINITY);
             assert!(second > end, "bucket {k}");
