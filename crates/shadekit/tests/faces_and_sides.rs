@@ -104,4 +104,16 @@ fn a_point_light_on_a_vertex_gives_non_finite_pixels_written_black_and_counted()
     let (x, y) = f.report.non_finite_examples[0];
     assert_eq!(f.pixel(x, y), [0, 0, 0]);
     assert_eq!(f.pixel(16, 16), [0, 0, 0]);
+    // Taller, over three bands of tiles: the examples are the first pixels in row order, the
+    // same however many threads render the bands and in whatever order.
+    s.size = [32, 160];
+    let report = |threads| render(&s, &RenderOptions { threads: Some(threads), ..Default::default() }).unwrap().report;
+    let one = report(1);
+    assert_eq!(one.non_finite_examples.len(), 16);
+    let mut sorted = one.non_finite_examples.clone();
+    sorted.sort_by_key(|&(x, y)| (y, x));
+    assert_eq!(one.non_finite_examples, sorted, "examples in row order");
+    for threads in [2, 3] {
+        assert_eq!(report(threads), one, "{threads} threads");
+    }
 }

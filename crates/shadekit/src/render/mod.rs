@@ -21,8 +21,9 @@ use crate::raster::tile::{TileVisibility, NO_TRIANGLE};
 use crate::raster::TILE_SIZE;
 use crate::scene::Scene;
 use prepare::Prepared;
-use rayon::prelude::*;
 use resolve::AovValue;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// How to render.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -54,7 +55,7 @@ pub struct Renderer<'s> {
     options: RenderOptions,
     pool: Option<rayon::ThreadPool>,
     /// The last frame's vertex outputs and raster-triangle chunks, for the next frame to reuse.
-    recycled: std::sync::Mutex<geometry_pass::Recycled>,
+    recycled: Mutex<geometry_pass::Recycled>,
 }
 
 /// Renders `scene` once.
@@ -108,6 +109,11 @@ struct QueuedRun {
 }
 
 const NO_SLOT: u32 = u32::MAX;
+
+/// Locks `m`; a poisoned lock (a panic elsewhere, which is re-raised there) is taken as is.
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
 
 /// How many values at the start of `row` equal the first (`row` is not empty). Compares
 /// sixteen at a time into a bit mask (SIMD compares) and counts the mask's trailing zeros, so
@@ -259,7 +265,7 @@ impl<'s> Renderer<'s> {
     fn render_frame(&self, frame: &mut Frame) {
         let p = &self.prepared;
         let w = p.width as usize;
-        let recycled = std::mem::take(&mut *self.recycled.lock().unwrap_or_else(|e| e.into_inner()));
+        let recycled = std::mem::take(&mut *lock(&self.recycled));
         let pass = p.geometry_pass(recycled, !self.colour_only());
         let bins = Bins::from_chunks(&pass.triangles, p.width, p.height);
         self.reset_frame(frame);
@@ -290,15 +296,24 @@ impl<'s> Renderer<'s> {
         // Every band starts as the background, whole rows at a time (one long copy per row, and
         // the band's rows are then in cache for the tiles); the tiles overwrite what they cover.
         let background_row = p.background_bytes().repeat(w);
-        let non_finite: Vec<Vec<(u32, u32)>> = bands
-            .into_par_iter()
-            .enumerate()
-            .map(|(ty, mut band)| {
+        // The bands with the most binned triangles first, handed out one at a time to whichever
+        // thread is free (longest-processing-time order), so that the threads finish together
+        // (a contiguous split of the bands puts a small mesh's busy middle rows on one thread).
+        // Which thread renders a band does not change its pixels.
+        let cost = |ty: usize| bins.lists[ty * tiles_x..(ty + 1) * tiles_x].iter().map(Vec::len).sum::<usize>();
+        let mut order: Vec<usize> = (0..bands.len()).collect();
+        order.sort_by_key(|&ty| std::cmp::Reverse(cost(ty)));
+        let bands: Vec<Mutex<Option<Band>>> = bands.into_iter().map(|b| Mutex::new(Some(b))).collect();
+        let non_finite: Vec<Mutex<Vec<(u32, u32)>>> = bands.iter().map(|_| Mutex::new(Vec::new())).collect();
+        let next = AtomicUsize::new(0);
+        rayon::broadcast(|_| {
+            let mut scratch = TileScratch::default();
+            while let Some(&ty) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
+                let mut band = lock(&bands[ty]).take().expect("each band is handed out once");
                 for row in band.color.chunks_exact_mut(w * 3) {
                     row.copy_from_slice(&background_row);
                 }
-                let mut non_finite = Vec::new();
-                let mut scratch = TileScratch::default();
+                let mut found = Vec::new();
                 for tx in 0..tiles_x {
                     let i = ty * tiles_x + tx;
                     self.render_tile(
@@ -307,13 +322,15 @@ impl<'s> Renderer<'s> {
                         bins.tile_rect(i, p.width, p.height),
                         &mut band,
                         &mut scratch,
-                        &mut non_finite,
+                        &mut found,
                     );
                 }
-                non_finite
-            })
-            .collect();
-        *self.recycled.lock().unwrap_or_else(|e| e.into_inner()) = pass.recycle();
+                *lock(&non_finite[ty]) = found;
+            }
+        });
+        let non_finite: Vec<Vec<(u32, u32)>> =
+            non_finite.into_iter().map(|m| m.into_inner().unwrap_or_else(|e| e.into_inner())).collect();
+        *lock(&self.recycled) = pass.recycle();
         for pixel in non_finite.into_iter().flatten() {
             frame.report.non_finite_pixels += 1;
             if frame.report.non_finite_examples.len() < 16 {
