@@ -98,15 +98,18 @@ struct TileScratch<'a> {
     group_end: Vec<u32>,
 }
 
-/// A row run of a visible triangle's pixels waiting for the lit batch.
+/// A row run of a visible triangle's pixels waiting for the lit batch: 8 bytes (a tile of tiny
+/// triangles queues thousands).
 #[derive(Clone, Copy, Default)]
 struct QueuedRun {
     /// The triangle's set-up, in `TileScratch::shaders`.
     slot: u32,
-    x0: u32,
-    y: u32,
-    count: u32,
+    /// The first pixel, relative to the tile's corner, and the run's length.
+    x: u8,
+    y: u8,
+    count: u8,
 }
+const _: () = assert!(TILE_SIZE <= 255 && std::mem::size_of::<QueuedRun>() == 8);
 
 const NO_SLOT: u32 = u32::MAX;
 
@@ -402,7 +405,8 @@ impl<'s> Renderer<'s> {
                 let slot = *slot;
                 let shader = &shaders[slot as usize];
                 if p.lit_per_pixel(shader) || shader.is_gouraud() {
-                    queued.push(QueuedRun { slot, x0, y: py, count: run as u32 });
+                    let (x, y) = ((x0 - rect[0]) as u8, (py - rect[1]) as u8);
+                    queued.push(QueuedRun { slot, x, y, count: run as u8 });
                 } else {
                     for px in x0..x0 + run as u32 {
                         let sample = p.unlit_sample(shader, px, py);
@@ -442,10 +446,11 @@ impl<'s> Renderer<'s> {
                 batch.start(kind);
             }
             for r in group {
+                let (x0, y, count) = (rect[0] + r.x as u32, rect[1] + r.y as u32, r.count as u32);
                 let mut done = 0;
-                while done < r.count {
-                    let take = (r.count - done).min(batch.room() as u32);
-                    batch.queue_run(shader, r.x0 + done, r.y, take as usize);
+                while done < count {
+                    let take = (count - done).min(batch.room() as u32);
+                    batch.queue_run(shader, x0 + done, y, take as usize);
                     done += take;
                     if batch.room() == 0 {
                         gather(batch);
