@@ -78,16 +78,20 @@ enum BandPixels<'f> {
     Gray16(&'f mut [u16]),
 }
 
-/// What a band's tiles reuse: the lit-pixel batch, the shading set-ups of a tile's visible
-/// triangles and the map from its triangles to them.
+/// What a thread's tiles reuse: the visibility buffer, the lit-pixel batch, the tile's visible
+/// triangles and the map from its list to them, the runs waiting for the batch.
 #[derive(Default)]
 struct TileScratch<'a> {
     /// The tile's visibility buffer.
     vis: TileVisibility,
     batch: Box<pixel::LitBatch>,
-    /// The set-up of each visible triangle of the tile, made when its first pixel comes.
+    /// The tile's visible triangles, in the order their first pixels come (their slots).
+    visible: Vec<VisibleTriangle>,
+    /// The shading set-ups of the visible triangles that are not batched (unlit, textbook
+    /// flat), whose pixels are finished as they are found. A batched triangle's set-up is
+    /// made when its runs are gathered, one at a time.
     shaders: Vec<pixel::TriangleShader<'a>>,
-    /// Per position in the tile's list, the index of its set-up, or [`NO_SLOT`].
+    /// Per position in the tile's list, its slot, or [`NO_SLOT`].
     slot_of: Vec<u32>,
     /// The batch's encoded colours.
     bytes: Box<resolve::LaneBytes>,
@@ -96,6 +100,15 @@ struct TileScratch<'a> {
     queued: Vec<QueuedRun>,
     by_triangle: Vec<QueuedRun>,
     group_end: Vec<u32>,
+}
+
+/// A visible triangle of a tile.
+#[derive(Clone, Copy)]
+struct VisibleTriangle {
+    /// Its position in the tile's list.
+    id: u32,
+    /// Not batched: its set-up, in `TileScratch::shaders`; batched: [`NO_SLOT`].
+    shader: u32,
 }
 
 /// A row run of a visible triangle's pixels waiting for the lit batch: 8 bytes (a tile of tiny
@@ -352,7 +365,7 @@ impl<'s> Renderer<'s> {
         scratch: &mut TileScratch<'a>,
         non_finite: &mut Vec<(u32, u32)>,
     ) {
-        let TileScratch { vis, batch, slot_of, bytes, shaders, queued, by_triangle, group_end } = scratch;
+        let TileScratch { vis, batch, visible, slot_of, bytes, shaders, queued, by_triangle, group_end } = scratch;
         // Whether anything reads a sample's position and normal besides lighting.
         let geometry = !self.colour_only();
         let p = &self.prepared;
@@ -378,6 +391,7 @@ impl<'s> Renderer<'s> {
             return;
         }
         vis.rasterize_into(&pass.triangles, list, rect);
+        visible.clear();
         shaders.clear();
         slot_of.clear();
         slot_of.resize(list.len(), NO_SLOT);
@@ -399,15 +413,22 @@ impl<'s> Renderer<'s> {
                 }
                 let slot = &mut slot_of[id as usize];
                 if *slot == NO_SLOT {
-                    *slot = shaders.len() as u32;
-                    shaders.push(p.triangle_shader(pass, list[id as usize]));
+                    *slot = visible.len() as u32;
+                    let shader = if p.is_batched(pass, list[id as usize]) {
+                        NO_SLOT
+                    } else {
+                        shaders.push(p.triangle_shader(pass, list[id as usize]));
+                        shaders.len() as u32 - 1
+                    };
+                    visible.push(VisibleTriangle { id, shader });
                 }
                 let slot = *slot;
-                let shader = &shaders[slot as usize];
-                if p.lit_per_pixel(shader) || shader.is_gouraud() {
+                let triangle = visible[slot as usize];
+                if triangle.shader == NO_SLOT {
                     let (x, y) = ((x0 - rect[0]) as u8, (py - rect[1]) as u8);
                     queued.push(QueuedRun { slot, x, y, count: run as u8 });
                 } else {
+                    let shader = &shaders[triangle.shader as usize];
                     for px in x0..x0 + run as u32 {
                         let sample = p.unlit_sample(shader, px, py);
                         self.write_sample(px, py, &sample, band, non_finite);
@@ -418,7 +439,7 @@ impl<'s> Renderer<'s> {
         // The queued runs grouped by triangle, in the order the triangles first appear, each
         // triangle's in row order (a counting sort).
         group_end.clear();
-        group_end.resize(shaders.len(), 0);
+        group_end.resize(visible.len(), 0);
         for r in queued.iter() {
             group_end[r.slot as usize] += 1;
         }
@@ -435,7 +456,7 @@ impl<'s> Renderer<'s> {
             by_triangle[*e as usize] = *r;
         }
         for group in by_triangle.chunk_by(|a, b| a.slot == b.slot) {
-            let shader = &shaders[group[0].slot as usize];
+            let shader = &p.triangle_shader(pass, list[visible[group[0].slot as usize].id as usize]);
             let kind = if shader.is_gouraud() { pixel::BatchKind::Gouraud } else { pixel::BatchKind::Lit };
             let gather = |batch: &mut pixel::LitBatch| match kind {
                 pixel::BatchKind::Lit => p.gather_lit(shader, batch),

@@ -155,11 +155,22 @@ impl Prepared<'_> {
     /// Whether the pixels of `s` need lighting per pixel (queued in a [`LitBatch`]) rather
     /// than being finished where they are interpolated.
     pub fn lit_per_pixel(&self, s: &TriangleShader) -> bool {
-        match s.draw.mode {
+        self.mode_lit_per_pixel(s.draw.mode)
+    }
+
+    fn mode_lit_per_pixel(&self, mode: Mode) -> bool {
+        match mode {
             Mode::Phong => true,
             Mode::Flat => self.model == LightingModel::ThreeJs,
             Mode::Unlit | Mode::Gouraud => false,
         }
+    }
+
+    /// Whether the pixels of visible triangle `id` go through a [`LitBatch`] (its set-up is
+    /// then [`Self::lit_per_pixel`] or Gouraud), known without setting its shading up.
+    pub fn is_batched(&self, pass: &GeometryPass, id: u32) -> bool {
+        let mode = self.draws[pass.triangles.get(id).draw as usize].mode;
+        self.mode_lit_per_pixel(mode) || mode == Mode::Gouraud
     }
 
     /// Interpolates the lanes queued since the last gather ([`LitBatch::queue_run`]), all
