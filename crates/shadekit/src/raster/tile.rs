@@ -5,6 +5,10 @@
 //! positive, or zero on a top-left edge. The depth test is three.js's `LessEqual` against a
 //! buffer cleared to 1. The result is, per pixel, which triangle is visible (its position in
 //! the tile's list), so the expensive shading runs exactly once per covered pixel afterwards.
+//!
+//! The depth test takes a row 16 pixels at a time, in vector lanes, with the pixels outside the
+//! triangle masked off: for a triangle wider than 16 pixels its exact span per row (one integer
+//! division per edge), for a narrower one (most of a big mesh) the edge functions at each pixel.
 
 use super::setup::RasterTriangle;
 use super::triangles::TriangleList;

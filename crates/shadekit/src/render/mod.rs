@@ -96,7 +96,7 @@ struct TileScratch<'a> {
     /// The batch's encoded colours.
     bytes: Box<resolve::LaneBytes>,
     /// The tile's runs to batch, in row order; the same grouped by triangle (`group_end`: the
-    /// counting sort's offsets, by slot).
+    /// grouping's scratch).
     queued: Vec<QueuedRun>,
     by_triangle: Vec<QueuedRun>,
     group_end: Vec<u32>,
@@ -125,6 +125,29 @@ struct QueuedRun {
 const _: () = assert!(TILE_SIZE <= 255 && std::mem::size_of::<QueuedRun>() == 8);
 
 const NO_SLOT: u32 = u32::MAX;
+
+/// `runs` grouped by slot into `grouped`: slot 0's first, and each slot's in the order they
+/// come in `runs` (a counting sort; `offsets` is its scratch, one entry per slot).
+fn group_by_slot(runs: &[QueuedRun], slots: usize, offsets: &mut Vec<u32>, grouped: &mut Vec<QueuedRun>) {
+    offsets.clear();
+    offsets.resize(slots, 0);
+    for r in runs {
+        offsets[r.slot as usize] += 1;
+    }
+    // Each slot's end, then (stepping back over its runs, last first) its start.
+    let mut end = 0;
+    for e in offsets.iter_mut() {
+        end += *e;
+        *e = end;
+    }
+    grouped.clear();
+    grouped.resize(runs.len(), QueuedRun::default());
+    for r in runs.iter().rev() {
+        let e = &mut offsets[r.slot as usize];
+        *e -= 1;
+        grouped[*e as usize] = *r;
+    }
+}
 
 /// Locks `m`; a poisoned lock (a panic elsewhere, which is re-raised there) is taken as is.
 fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
@@ -436,25 +459,8 @@ impl<'s> Renderer<'s> {
                 }
             }
         }
-        // The queued runs grouped by triangle, in the order the triangles first appear, each
-        // triangle's in row order (a counting sort).
-        group_end.clear();
-        group_end.resize(visible.len(), 0);
-        for r in queued.iter() {
-            group_end[r.slot as usize] += 1;
-        }
-        let mut end = 0;
-        for e in group_end.iter_mut() {
-            end += *e;
-            *e = end;
-        }
-        by_triangle.clear();
-        by_triangle.resize(queued.len(), QueuedRun::default());
-        for r in queued.iter().rev() {
-            let e = &mut group_end[r.slot as usize];
-            *e -= 1;
-            by_triangle[*e as usize] = *r;
-        }
+        // Then a triangle at a time, in the order the triangles first appear.
+        group_by_slot(queued, visible.len(), group_end, by_triangle);
         for group in by_triangle.chunk_by(|a, b| a.slot == b.slot) {
             let shader = &p.triangle_shader(pass, list[visible[group[0].slot as usize].id as usize]);
             let kind = if shader.is_gouraud() { pixel::BatchKind::Gouraud } else { pixel::BatchKind::Lit };
@@ -573,7 +579,17 @@ impl<'s> Renderer<'s> {
 
 #[cfg(test)]
 mod tests {
-    use super::{copy_short, run_length};
+    use super::{copy_short, group_by_slot, run_length, QueuedRun};
+
+    #[test]
+    fn runs_are_grouped_by_slot_in_slot_order_keeping_their_order() {
+        let run = |slot: u32, x: u8| QueuedRun { slot, x, y: 0, count: 1 };
+        let runs = [run(2, 0), run(0, 1), run(2, 2), run(1, 3), run(0, 4), run(2, 5)];
+        let (mut offsets, mut grouped) = (Vec::new(), vec![run(9, 9)]);
+        group_by_slot(&runs, 4, &mut offsets, &mut grouped);
+        let got: Vec<(u32, u8)> = grouped.iter().map(|r| (r.slot, r.x)).collect();
+        assert_eq!(got, [(0, 1), (0, 4), (1, 3), (2, 0), (2, 2), (2, 5)]);
+    }
 
     #[test]
     fn copy_short_copies_every_length() {
