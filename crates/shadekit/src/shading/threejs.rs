@@ -58,18 +58,49 @@ fn direct_diffuse<const N: usize>(b: &mut Lanes<N>, t: &mut DirectTerms<N>, i: u
     b.diffuse.set(i, if on { dd + irradiance * brdf_lambert } else { dd });
 }
 
+/// Lanes [`add_specular`] skips at a time when none of them gets a lobe.
+const SKIP_CHUNK: usize = 16;
+
+/// Whether lane `i`'s specular sum stays exactly as it is for the light `t` was filled for:
+/// the light does not reach it, or its material has no lobe, or its irradiance is ±0 (it faces
+/// away) while the lobe's other factor is certainly finite, so that the lobe is ±0 — and a sum
+/// that starts at +0 and only adds such terms is never −0, so adding ±0 leaves its bits.
+#[inline(always)]
+fn adds_nothing<const N: usize>(b: &Lanes<N>, t: &DirectTerms<N>, i: usize) -> bool {
+    let irradiance = t.irradiance.get(i);
+    let f0 = b.specular_color.get(i);
+    // |F| ≤ max(|f0|, 1) ≤ 1e6 and g·d = (s/2 + 1)/(4π)·NH^s ≤ 4e28 for NH ∈ [0, 1] and
+    // s ≤ 1e30: their product stays finite.
+    let finite_factor = t.nh[i].is_finite()
+        & t.vh[i].is_finite()
+        & (b.shininess[i] <= 1e30)
+        & (f0.x.abs() <= 1e6)
+        & (f0.y.abs() <= 1e6)
+        & (f0.z.abs() <= 1e6);
+    let dark = (irradiance.x == 0.0) & (irradiance.y == 0.0) & (irradiance.z == 0.0);
+    !t.on[i] | !b.has_specular[i] | (dark & finite_factor)
+}
+
 /// Adds every lane's specular lobe of the light `t` was filled for: three.js's normalised
-/// Blinn-Phong `F(VH) · (s/2 + 1)/π · NH^s / 4` times the irradiance.
+/// Blinn-Phong `F(VH) · (s/2 + 1)/π · NH^s / 4` times the irradiance. A chunk of lanes that
+/// all face away from the light is skipped ([`adds_nothing`]): the `pow` and `exp2` are most
+/// of the kernel, and a surface's back to a light comes in whole patches.
 #[inline(always)]
 fn add_specular<const N: usize>(b: &mut Lanes<N>, t: &DirectTerms<N>) {
-    for i in 0..N {
-        let shininess = b.shininess[i];
-        let g = 0.25;
-        let d = RECIPROCAL_PI * (shininess * 0.5 + 1.0) * pow(t.nh[i], shininess);
-        let lobe = t.irradiance.get(i) * (fresnel(b.specular_color.get(i), t.vh[i]) * (g * d));
-        let specular = if b.has_specular[i] { lobe } else { Vec3::ZERO };
-        let ds = b.specular.get(i);
-        b.specular.set(i, if t.on[i] { ds + specular } else { ds });
+    for start in (0..N).step_by(SKIP_CHUNK) {
+        let lanes = start..(start + SKIP_CHUNK).min(N);
+        if lanes.clone().fold(true, |all, i| all & adds_nothing(b, t, i)) {
+            continue;
+        }
+        for i in lanes {
+            let shininess = b.shininess[i];
+            let g = 0.25;
+            let d = RECIPROCAL_PI * (shininess * 0.5 + 1.0) * pow(t.nh[i], shininess);
+            let lobe = t.irradiance.get(i) * (fresnel(b.specular_color.get(i), t.vh[i]) * (g * d));
+            let specular = if b.has_specular[i] { lobe } else { Vec3::ZERO };
+            let ds = b.specular.get(i);
+            b.specular.set(i, if t.on[i] { ds + specular } else { ds });
+        }
     }
 }
 
@@ -169,6 +200,63 @@ mod tests {
         let c = head_on(MaterialKind::Phong);
         assert!((c.specular.x - 0.007350).abs() < 2e-6, "{}", c.specular.x);
         assert_eq!(quantize_u8(linear_to_srgb(c.sum().x)), 155);
+    }
+
+    /// `add_specular` against the plain loop over every lane, bit for bit.
+    fn same_bits_as_the_plain_loop(b: &Lanes<64>, t: &DirectTerms<64>) -> Lanes<64> {
+        let mut plain = b.clone();
+        for i in 0..64 {
+            let s = plain.shininess[i];
+            let d = RECIPROCAL_PI * (s * 0.5 + 1.0) * pow(t.nh[i], s);
+            let lobe = t.irradiance.get(i) * (fresnel(plain.specular_color.get(i), t.vh[i]) * (0.25 * d));
+            let specular = if plain.has_specular[i] { lobe } else { Vec3::ZERO };
+            let ds = plain.specular.get(i);
+            plain.specular.set(i, if t.on[i] { ds + specular } else { ds });
+        }
+        let mut skipped = b.clone();
+        add_specular(&mut skipped, t);
+        let bits = |l: &Lanes<64>| (0..64).map(|i| l.specular.get(i).to_array().map(f32::to_bits)).collect::<Vec<_>>();
+        assert_eq!(bits(&skipped), bits(&plain));
+        skipped
+    }
+
+    #[test]
+    fn skipping_lanes_that_face_away_keeps_the_bits_of_the_plain_loop() {
+        let mut seed = 0x2545_F491u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        // Every lane faces away (±0 irradiance). Chunk 0 is skipped; chunks 1, 2 and 3 each
+        // have one lane whose lobe factor is not certainly finite (a NaN vh, a huge shininess,
+        // a huge f0), so they must not be.
+        let mut b = Lanes::<64>::default();
+        let mut t = DirectTerms::<64>::ZERO;
+        for i in 0..64 {
+            t.irradiance.set(i, Vec3::new(0.0, if i % 2 == 0 { -0.0 } else { 0.0 }, 0.0));
+            (t.nh[i], t.vh[i], t.on[i], b.has_specular[i]) = (next(), next(), true, true);
+            b.shininess[i] = 1e-4 + 100.0 * next();
+            b.specular_color.set(i, Vec3::new(next(), next(), next()));
+            b.specular.set(i, if i % 3 == 0 { Vec3::ZERO } else { Vec3::new(next(), next(), next()) });
+        }
+        // (NH = 1 so that the huge factors are not multiplied by NH^s = 0.)
+        t.vh[20] = f32::NAN;
+        (t.nh[37], b.shininess[37], b.specular_color.x[37]) = (1.0, 3e38, 100.0);
+        (t.nh[55], b.shininess[55], b.specular_color.x[55]) = (1.0, 100.0, 3e38);
+        let lit = same_bits_as_the_plain_loop(&b, &t);
+        assert!((0..16).all(|i| adds_nothing(&b, &t, i)), "chunk 0 is skipped");
+        for (chunk, lane) in [(1, 20), (2, 37), (3, 55)] {
+            assert!(!adds_nothing(&b, &t, lane), "chunk {chunk} is not skipped");
+            assert!(lit.specular.get(lane).x.is_nan(), "lane {lane}: 0 times a non-finite factor");
+        }
+        // Random lanes: lit, dark, unreached, without a lobe, mixed in every chunk.
+        for i in 0..64 {
+            let dark = next() < 0.5;
+            let irradiance = if dark { Vec3::ZERO } else { Vec3::new(next(), next(), next()) };
+            t.irradiance.set(i, irradiance);
+            (t.nh[i], t.vh[i], t.on[i], b.has_specular[i]) = (next(), next(), next() < 0.9, next() < 0.9);
+        }
+        same_bits_as_the_plain_loop(&b, &t);
     }
 
     #[test]
