@@ -87,18 +87,26 @@ impl Spans {
         (lo <= hi).then_some((lo as u32, hi as u32))
     }
 
-    /// Calls `f(py, lo, hi, e)` per row with a covered span; `e` = edge values at x0.
+    /// Calls `f(py, e)` for each row of the box; `e` = edge values at x0.
     #[inline]
-    fn for_each(&self, mut f: impl FnMut(u32, u32, u32, [i64; 3])) {
+    fn for_each_row(&self, mut f: impl FnMut(u32, [i64; 3])) {
         let mut row = self.row;
         for py in self.y0..=self.y1 {
-            if let Some((lo, hi)) = self.span(row) {
-                f(py, lo, hi, row);
-            }
+            f(py, row);
             for (r, step) in row.iter_mut().zip(self.step_y) {
                 *r += step;
             }
         }
+    }
+
+    /// Calls `f(py, lo, hi, e)` per row with a covered span; `e` = edge values at x0.
+    #[inline]
+    fn for_each(&self, mut f: impl FnMut(u32, u32, u32, [i64; 3])) {
+        self.for_each_row(|py, e| {
+            if let Some((lo, hi)) = self.span(e) {
+                f(py, lo, hi, e);
+            }
+        });
     }
 }
 
@@ -189,57 +197,63 @@ crate::shading::lanes::simd_dispatch! {
             let dz = spans.step_x[0] as f64 * z[0] + spans.step_x[1] as f64 * z[1] + spans.step_x[2] as f64 * z[2];
             // The spans' offsets are from this column of the tile.
             let origin = (spans.x0 - rect[0]) as usize;
+            let row_depth = |py: u32, e: [i64; 3]| {
+                let z_row = e[0] as f64 * z[0] + e[1] as f64 * z[1] + e[2] as f64 * z[2];
+                ((py - rect[1]) as usize * stride, z_row)
+            };
             if spans.x1 - spans.x0 < DEPTH_CHUNK as u32 {
                 // Narrow (most triangles of a big mesh): no span ends by division; each row's
                 // one or two chunks test the edge functions pixel by pixel (the condition the
                 // spans solve for), in vector lanes.
                 let last = origin + (spans.x1 - spans.x0) as usize;
-                let mut e = spans.row;
-                for py in spans.y0..=spans.y1 {
-                    let z_row = e[0] as f64 * z[0] + e[1] as f64 * z[1] + e[2] as f64 * z[2];
-                    let row = (py - rect[1]) as usize * stride;
-                    for c in (origin / DEPTH_CHUNK * DEPTH_CHUNK..=last).step_by(DEPTH_CHUNK) {
-                        let at = row + c..row + c + DEPTH_CHUNK;
-                        let d: &mut [f32; DEPTH_CHUNK] = (&mut depth[at.clone()]).try_into().expect("a whole chunk");
-                        let v: &mut [u32; DEPTH_CHUNK] = (&mut visible[at]).try_into().expect("a whole chunk");
-                        for j in 0..DEPTH_CHUNK {
-                            let column = c + j;
-                            let i = column as i64 - origin as i64;
-                            let inside = |k: usize| e[k] + spans.step_x[k] * i >= spans.bias[k];
-                            let covered = (column >= origin) & (column <= last) & inside(0) & inside(1) & inside(2);
-                            let z = (z_row + dz * i as f64) as f32;
-                            let pass = covered & (z <= d[j]);
-                            d[j] = if pass { z } else { d[j] };
-                            v[j] = if pass { position } else { v[j] };
-                        }
-                    }
-                    for (r, step) in e.iter_mut().zip(spans.step_y) {
-                        *r += step;
-                    }
-                }
+                spans.for_each_row(|py, e| {
+                    let (row, z_row) = row_depth(py, e);
+                    let edge = |k: usize, i: i64| e[k] + spans.step_x[k] * i >= spans.bias[k];
+                    let inside = |i: i64| edge(0, i) & edge(1, i) & edge(2, i);
+                    let columns = RowRun { row, first: origin, last, origin, z_row, dz, position };
+                    depth_test_columns(depth, visible, &columns, inside);
+                });
                 continue;
             }
             spans.for_each(|py, lo, hi, e| {
-                let z_row = e[0] as f64 * z[0] + e[1] as f64 * z[1] + e[2] as f64 * z[2];
-                let row = (py - rect[1]) as usize * stride;
+                let (row, z_row) = row_depth(py, e);
                 let (first, last) = (origin + lo as usize, origin + hi as usize);
-                // Whole chunks of the row, the pixels outside the span masked off: branch-free
-                // over fixed-size arrays, so each chunk is a few vector instructions.
-                for c in (first / DEPTH_CHUNK * DEPTH_CHUNK..=last).step_by(DEPTH_CHUNK) {
-                    let at = row + c..row + c + DEPTH_CHUNK;
-                    let d: &mut [f32; DEPTH_CHUNK] = (&mut depth[at.clone()]).try_into().expect("a whole chunk");
-                    let v: &mut [u32; DEPTH_CHUNK] = (&mut visible[at]).try_into().expect("a whole chunk");
-                    for j in 0..DEPTH_CHUNK {
-                        let column = c + j;
-                        // The pixel's offset from the span's origin (negative before it).
-                        let i = column as i64 - origin as i64;
-                        let z = (z_row + dz * i as f64) as f32;
-                        let pass = (column >= first) & (column <= last) & (z <= d[j]);
-                        d[j] = if pass { z } else { d[j] };
-                        v[j] = if pass { position } else { v[j] };
-                    }
-                }
+                let columns = RowRun { row, first, last, origin, z_row, dz, position };
+                depth_test_columns(depth, visible, &columns, |_| true);
             });
+        }
+    }
+}
+
+/// Columns `first..=last` of one tile row (starting at buffer index `row`) of a triangle whose
+/// box starts at column `origin`, with its depth `z_row` there and step `dz` per column.
+struct RowRun {
+    row: usize,
+    first: usize,
+    last: usize,
+    origin: usize,
+    z_row: f64,
+    dz: f64,
+    position: u32,
+}
+
+/// The depth test of the columns of `r` that `covered` accepts (given their offset from the
+/// box's origin), in whole chunks of the row with the other pixels masked off: branch-free
+/// over fixed-size arrays, so each chunk is a few vector instructions.
+#[inline(always)]
+fn depth_test_columns(depth: &mut [f32], visible: &mut [u32], r: &RowRun, covered: impl Fn(i64) -> bool) {
+    for c in (r.first / DEPTH_CHUNK * DEPTH_CHUNK..=r.last).step_by(DEPTH_CHUNK) {
+        let at = r.row + c..r.row + c + DEPTH_CHUNK;
+        let d: &mut [f32; DEPTH_CHUNK] = (&mut depth[at.clone()]).try_into().expect("a whole chunk");
+        let v: &mut [u32; DEPTH_CHUNK] = (&mut visible[at]).try_into().expect("a whole chunk");
+        for j in 0..DEPTH_CHUNK {
+            let column = c + j;
+            // The pixel's offset from the box's origin (negative before it).
+            let i = column as i64 - r.origin as i64;
+            let z = (r.z_row + r.dz * i as f64) as f32;
+            let pass = (column >= r.first) & (column <= r.last) & covered(i) & (z <= d[j]);
+            d[j] = if pass { z } else { d[j] };
+            v[j] = if pass { r.position } else { v[j] };
         }
     }
 }

@@ -80,6 +80,13 @@ pub const SETUP_CHUNK: usize = 8192;
 const LIGHT_CHUNK: usize = 4096;
 const _: () = assert!(SETUP_CHUNK * 7 <= MAX_CHUNK_LEN);
 
+/// Which sides of a draw's vertices are lit per vertex, `(front, back)`: a Gouraud draw's
+/// shown sides; none for other draws.
+fn gouraud_sides(draw: &Draw) -> (bool, bool) {
+    let lit = |not: Side| draw.mode == Mode::Gouraud && draw.side != not;
+    (lit(Side::Back), lit(Side::Front))
+}
+
 pub fn view_vector(orthographic: bool, p: Vec3) -> Vec3 {
     if orthographic {
         Vec3::Z
@@ -121,23 +128,23 @@ impl Prepared<'_> {
             None => vec![Vec3::ZERO; positions.len()],
         });
         // The sides a Gouraud draw lights: nothing marked yet (set-up marks what it keeps).
-        let lit_side = |not: Side| draw.mode == Mode::Gouraud && draw.side != not;
+        let (front, back) = gouraud_sides(draw);
         let unmark = |used: &mut Vec<AtomicBool>, lit: bool| {
             used.clear();
             if lit {
                 used.resize_with(positions.len(), || AtomicBool::new(false));
             }
         };
-        unmark(&mut verts.used_front, lit_side(Side::Back));
-        unmark(&mut verts.used_back, lit_side(Side::Front));
+        unmark(&mut verts.used_front, front);
+        unmark(&mut verts.used_back, back);
     }
 
     /// The lighting of a Gouraud draw's vertices that set-up marked, per side, into the last
     /// frame's buffers where it had them.
     fn light_vertices(&self, draw: &Draw, verts: &mut DrawVertices) {
-        let lit_side = |not: Side| draw.mode == Mode::Gouraud && draw.side != not;
-        let mut front = lit_side(Side::Back).then(|| verts.gouraud_front.take().unwrap_or_default());
-        let mut back = lit_side(Side::Front).then(|| verts.gouraud_back.take().unwrap_or_default());
+        let (lit_front, lit_back) = gouraud_sides(draw);
+        let mut front = lit_front.then(|| verts.gouraud_front.take().unwrap_or_default());
+        let mut back = lit_back.then(|| verts.gouraud_back.take().unwrap_or_default());
         if draw.mode == Mode::Gouraud {
             let m = self.vertex_transform(draw);
             let positions = &draw.mesh.positions;
