@@ -23,6 +23,7 @@ use crate::raster::triangles::TriangleList;
 use crate::raster::SUBPIXEL_ONE;
 use crate::scene::{LightingModel, MaterialKind};
 use crate::shading::lanes::{shade_lanes, simd_dispatch, Lanes, Soa3, BATCH};
+use crate::shading::transcendental::whole_exponent;
 use crate::shading::{Components, SurfaceMaterial};
 use glam::Vec3;
 
@@ -462,6 +463,7 @@ impl LitBatch {
         let (b, lanes) = (&mut self.lanes, start..BATCH);
         b.specular_color.fill(lanes.clone(), m.specular);
         b.shininess[lanes.clone()].fill(m.shininess);
+        b.whole_shininess[lanes.clone()].fill(whole_exponent(m.shininess));
         b.has_specular[lanes.clone()].fill(m.kind == MaterialKind::Phong);
         b.ka[lanes.clone()].fill(m.ka);
         b.kd[lanes.clone()].fill(m.kd);

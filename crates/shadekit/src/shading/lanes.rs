@@ -14,6 +14,7 @@
 //! bits with each.
 
 use super::lights::{LightSet, SurfaceMaterial};
+use super::transcendental::whole_exponent;
 use super::{textbook, threejs, Components, SurfacePoint};
 use crate::scene::{LightingModel, MaterialKind};
 use glam::Vec3;
@@ -68,6 +69,9 @@ pub struct Lanes<const N: usize> {
     /// The material's specular colour, exponent and whether it has a specular lobe (Phong).
     pub specular_color: Soa3<N>,
     pub shininess: [f32; N],
+    /// `whole_exponent(shininess)`: the exponent as a whole number, or 0 when it is not one
+    /// (kept beside it so that the kernels need not convert it per light).
+    pub whole_shininess: [u32; N],
     pub has_specular: [bool; N],
     /// The textbook model's coefficients.
     pub ka: [f32; N],
@@ -89,6 +93,7 @@ impl<const N: usize> Default for Lanes<N> {
             base_color: Soa3::ZERO,
             specular_color: Soa3::ZERO,
             shininess: [0.0; N],
+            whole_shininess: [0; N],
             has_specular: [false; N],
             ka: [0.0; N],
             kd: [0.0; N],
@@ -115,6 +120,7 @@ impl<const N: usize> Lanes<N> {
         self.base_color.set(i, p.base_color);
         self.specular_color.set(i, m.specular);
         self.shininess[i] = m.shininess;
+        self.whole_shininess[i] = whole_exponent(m.shininess);
         self.has_specular[i] = m.kind == MaterialKind::Phong;
         self.ka[i] = m.ka;
         self.kd[i] = m.kd;

@@ -9,10 +9,11 @@
 
 use super::lanes::{shade_one, Lanes, Soa3};
 use super::lights::{with_attenuation, LightSet, SurfaceMaterial};
-use super::transcendental::{exp2, pow};
+use super::transcendental::{exp2, pow, pow_whole_lanes};
 use super::{Components, SurfacePoint};
 use crate::scene::{LightingModel, MaterialKind};
 use glam::Vec3;
+use std::ops::Range;
 
 const RECIPROCAL_PI: f32 = std::f32::consts::FRAC_1_PI;
 
@@ -81,6 +82,45 @@ fn adds_nothing<const N: usize>(b: &Lanes<N>, t: &DirectTerms<N>, i: usize) -> b
     !t.on[i] | !b.has_specular[i] | (dark & finite_factor)
 }
 
+/// `NH^s` of lanes `lanes` (at most [`SKIP_CHUNK`] of them, from index 0): by
+/// [`pow_whole`](super::transcendental::pow_whole)
+/// where `s` is a whole number up to [`WHOLE_MAX`](super::transcendental::WHOLE_MAX) (three.js's default 30 and most scenes'),
+/// else by [`pow`]. Each lane gets the function its own exponent picks; a chunk whose lanes
+/// all pick one computes only that one.
+#[inline(always)]
+fn lobe_powers<const N: usize>(b: &Lanes<N>, t: &DirectTerms<N>, lanes: Range<usize>) -> [f32; SKIP_CHUNK] {
+    let start = lanes.start;
+    let mut whole = [0u32; SKIP_CHUNK];
+    let (mut all, mut any, mut widest) = (true, false, 0u32);
+    for i in lanes.clone() {
+        let n = b.whole_shininess[i];
+        whole[i - start] = n;
+        (all, any, widest) = (all & (n != 0), any | (n != 0), widest | n);
+    }
+    let bits = u32::BITS - widest.leading_zeros();
+    let mut nh = [0.0f32; SKIP_CHUNK];
+    nh[..lanes.len()].copy_from_slice(&t.nh[lanes.clone()]);
+    let general = |powers: &mut [f32; SKIP_CHUNK]| {
+        for i in lanes.clone() {
+            powers[i - start] = pow(t.nh[i], b.shininess[i]);
+        }
+    };
+    let mut powers = [0.0f32; SKIP_CHUNK];
+    if !any {
+        general(&mut powers);
+    } else {
+        powers = pow_whole_lanes(nh, whole, bits);
+        if !all {
+            let mut fractional = [0.0f32; SKIP_CHUNK];
+            general(&mut fractional);
+            for k in 0..SKIP_CHUNK {
+                powers[k] = if whole[k] != 0 { powers[k] } else { fractional[k] };
+            }
+        }
+    }
+    powers
+}
+
 /// Adds every lane's specular lobe of the light `t` was filled for: three.js's normalised
 /// Blinn-Phong `F(VH) · (s/2 + 1)/π · NH^s / 4` times the irradiance. A chunk of lanes that
 /// all face away from the light is skipped ([`adds_nothing`]): the `pow` and `exp2` are most
@@ -92,10 +132,11 @@ fn add_specular<const N: usize>(b: &mut Lanes<N>, t: &DirectTerms<N>) {
         if lanes.clone().fold(true, |all, i| all & adds_nothing(b, t, i)) {
             continue;
         }
+        let powers = lobe_powers(b, t, lanes.clone());
         for i in lanes {
             let shininess = b.shininess[i];
             let g = 0.25;
-            let d = RECIPROCAL_PI * (shininess * 0.5 + 1.0) * pow(t.nh[i], shininess);
+            let d = RECIPROCAL_PI * (shininess * 0.5 + 1.0) * powers[i - start];
             let lobe = t.irradiance.get(i) * (fresnel(b.specular_color.get(i), t.vh[i]) * (g * d));
             let specular = if b.has_specular[i] { lobe } else { Vec3::ZERO };
             let ds = b.specular.get(i);
@@ -165,6 +206,7 @@ mod tests {
     use super::*;
     use crate::color::{linear_to_srgb, quantize_u8};
     use crate::shading::lights::DirectionalLight;
+    use crate::shading::transcendental::{pow_whole, whole_exponent};
 
     fn head_on(kind: MaterialKind) -> Components {
         let m = SurfaceMaterial {
@@ -207,7 +249,10 @@ mod tests {
         let mut plain = b.clone();
         for i in 0..64 {
             let s = plain.shininess[i];
-            let d = RECIPROCAL_PI * (s * 0.5 + 1.0) * pow(t.nh[i], s);
+            // NH^s by the function the lane's own exponent picks, whatever its neighbours'.
+            let n = whole_exponent(s);
+            let power = if n != 0 { pow_whole(t.nh[i], n, u32::BITS) } else { pow(t.nh[i], s) };
+            let d = RECIPROCAL_PI * (s * 0.5 + 1.0) * power;
             let lobe = t.irradiance.get(i) * (fresnel(plain.specular_color.get(i), t.vh[i]) * (0.25 * d));
             let specular = if plain.has_specular[i] { lobe } else { Vec3::ZERO };
             let ds = plain.specular.get(i);
@@ -243,6 +288,7 @@ mod tests {
         t.vh[20] = f32::NAN;
         (t.nh[37], b.shininess[37], b.specular_color.x[37]) = (1.0, 3e38, 100.0);
         (t.nh[55], b.shininess[55], b.specular_color.x[55]) = (1.0, 100.0, 3e38);
+        b.whole_shininess = b.shininess.map(whole_exponent);
         let lit = same_bits_as_the_plain_loop(&b, &t);
         assert!((0..16).all(|i| adds_nothing(&b, &t, i)), "chunk 0 is skipped");
         for (chunk, lane) in [(1, 20), (2, 37), (3, 55)] {
@@ -256,6 +302,20 @@ mod tests {
             t.irradiance.set(i, irradiance);
             (t.nh[i], t.vh[i], t.on[i], b.has_specular[i]) = (next(), next(), next() < 0.9, next() < 0.9);
         }
+        same_bits_as_the_plain_loop(&b, &t);
+        // Whole exponents: chunk 0 all of them (30, 1, 1023, ...), chunk 1 every other lane,
+        // chunks 2 and 3 none but one (just past WHOLE_MAX, and 0, are not whole ones).
+        for i in 0..64 {
+            b.shininess[i] = match i {
+                0..=15 => [30.0, 1.0, 1023.0, 2.0, 50.0, 7.0, 100.0, 512.0][i % 8],
+                16..=31 if i % 2 == 0 => (i * 5) as f32,
+                40 => 200.0,
+                41 => 1024.0,
+                42 => 0.0,
+                _ => 0.5 + 60.0 * next(),
+            };
+        }
+        b.whole_shininess = b.shininess.map(whole_exponent);
         same_bits_as_the_plain_loop(&b, &t);
     }
 

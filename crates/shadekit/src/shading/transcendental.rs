@@ -142,6 +142,54 @@ pub fn pow(x: f32, y: f32) -> f32 {
     }
 }
 
+/// The largest whole exponent [`pow_whole`] takes: 2¹⁰ − 1, so that its ten rounded squarings
+/// keep it within ~1e-13 of the exact power (each squaring doubles the relative error carried
+/// in, plus one rounding: at most (2¹⁰ − 1)·2⁻⁵³ in all).
+pub const WHOLE_MAX: u32 = (1 << WHOLE_BITS) - 1;
+const WHOLE_BITS: u32 = 10;
+
+/// `y` as the whole exponent [`pow_whole`] takes, or 0 when it is not one (fractional,
+/// below 1, above [`WHOLE_MAX`], NaN).
+#[inline(always)]
+pub fn whole_exponent(y: f32) -> u32 {
+    let n = y as u32; // saturating; NaN → 0
+    if n as f32 == y && n <= WHOLE_MAX {
+        n
+    } else {
+        0
+    }
+}
+
+/// `x^n` for a whole `n` in 1..=[`WHOLE_MAX`] with `n < 2^bits`, by binary powering in f64
+/// and one rounding to f32: the same special values as [`pow`] (0 for ±0, NaN for negative
+/// or NaN x, ∞ for ∞) and like it within ~1e-13 of the exact power, so the f32 is the
+/// correctly rounded one but where the exact value lies that close to a rounding boundary.
+/// A dozen multiplies instead of `pow`'s division and two polynomials.
+///
+/// `bits` only sets how many of `n`'s bits the loop visits (one count for a whole chunk of
+/// lanes, so it stays branch-free): beyond `n`'s highest bit the loop only squares a base it
+/// no longer uses, so the result does not depend on it.
+#[inline(always)]
+pub fn pow_whole(x: f32, n: u32, bits: u32) -> f32 {
+    pow_whole_lanes([x], [n], bits)[0]
+}
+
+/// [`pow_whole`] of `K` lanes at once, the bits outside and the lanes inside, so that the
+/// lane loop vectorises (a loop inside it would not).
+#[inline(always)]
+pub fn pow_whole_lanes<const K: usize>(x: [f32; K], n: [u32; K], bits: u32) -> [f32; K] {
+    // |x| turns −0 into +0 (−0 to an odd power would be −0); a negative x is NaN, as in pow.
+    let mut base = x.map(|x| if x < 0.0 { f64::NAN } else { x.abs() as f64 });
+    let mut r = [1.0f64; K];
+    for bit in 0..bits {
+        for k in 0..K {
+            r[k] = select((n[k] >> bit) & 1 != 0, r[k] * base[k], r[k]);
+            base[k] *= base[k];
+        }
+    }
+    r.map(|r| r as f32)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -241,6 +289,58 @@ mod tests {
         let tiny = f32::from_bits(1);
         assert_eq!(pow(tiny, 1.0), tiny);
         assert_eq!(pow(2f32.powi(-70), 2.0), f32::from_bits(1 << 9)); // 2^-140
+    }
+
+    #[test]
+    fn pow_whole_is_correctly_rounded_against_an_f64_reference() {
+        // Every whole exponent, on cosines in [0, 1] (the specular lobes) and on values above
+        // 1; at most 1 ulp off the reference, and as rarely as `pow`.
+        let (mut off, mut n) = (0, 0);
+        for e in 1..=WHOLE_MAX {
+            let xs = samples(150, 0.0, 1.0, e as u64).chain(samples(30, 1.0, 1.5, 7 * e as u64));
+            for x in xs {
+                let reference = (x as f64).powf(e as f64) as f32;
+                let got = pow_whole(x, e, 10);
+                assert!(ulps(got, reference) <= 1, "pow_whole({x}, {e}) = {got}, reference {reference}");
+                off += (got != reference) as u32;
+                n += 1;
+            }
+        }
+        assert!(off * 10_000 < n, "{off} of {n} not correctly rounded");
+    }
+
+    #[test]
+    fn pow_whole_does_not_depend_on_the_bits_it_visits_and_agrees_with_pow() {
+        for (x, y) in samples(20_000, 0.0, 1.0, 21).zip(samples(20_000, 1.0, 300.0, 22)) {
+            let e = y as u32;
+            let bits = u32::BITS - e.leading_zeros();
+            let got = pow_whole(x, e, bits);
+            for more in [bits + 1, 10, 32] {
+                assert_eq!(got.to_bits(), pow_whole(x, e, more).to_bits(), "pow_whole({x}, {e}, {more})");
+            }
+            assert!(ulps(got, pow(x, e as f32)) <= 1, "pow_whole({x}, {e}) vs pow");
+        }
+    }
+
+    #[test]
+    fn pow_whole_special_values_are_pows() {
+        let tiny = f32::from_bits(1);
+        for x in [0.0, -0.0, 1.0, -0.5, f32::INFINITY, f32::NAN, tiny, 1e-30, 1e30, 2f32.powi(-70), 0.999] {
+            for e in [1, 2, 3, 30, 1023] {
+                let (got, want) = (pow_whole(x, e, 10), pow(x, e as f32));
+                assert!(got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()), "{x}^{e}: {got} vs {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn whole_exponents_are_whole_numbers_from_1_to_the_maximum() {
+        assert_eq!(whole_exponent(30.0), 30);
+        assert_eq!(whole_exponent(1.0), 1);
+        assert_eq!(whole_exponent(1023.0), WHOLE_MAX);
+        for not_whole in [0.0, -0.0, -3.0, 0.5, 30.5, 1024.0, 1e30, f32::INFINITY, f32::NAN, 1.0 + f32::EPSILON] {
+            assert_eq!(whole_exponent(not_whole), 0, "{not_whole}");
+        }
     }
 
     #[test]
