@@ -14,10 +14,11 @@
 //! bits with each.
 
 use super::lights::{LightSet, SurfaceMaterial};
-use super::transcendental::whole_exponent;
+use super::transcendental::{pow, pow_whole_lanes, whole_exponent};
 use super::{textbook, threejs, Components, SurfacePoint};
 use crate::scene::{LightingModel, MaterialKind};
 use glam::Vec3;
+use std::ops::Range;
 
 /// Points per batch of the renderer.
 pub const BATCH: usize = 64;
@@ -141,6 +142,48 @@ impl<const N: usize> Lanes<N> {
     }
 }
 
+/// Lanes [`shininess_powers`] raises at a time.
+pub const POW_CHUNK: usize = 16;
+
+/// `x[i]^shininess[i]` of lanes `lanes` (at most [`POW_CHUNK`] of them; entry `i − start`):
+/// by [`pow_whole`](super::transcendental::pow_whole) where the exponent is a whole number up
+/// to [`WHOLE_MAX`](super::transcendental::WHOLE_MAX) (three.js's default 30 and most scenes'),
+/// else by [`pow`]. Each lane gets the function its own exponent picks; a chunk whose lanes
+/// all pick one computes only that one. The binary powering runs over the lanes as arrays
+/// (bits outside, lanes inside), so it vectorises.
+#[inline(always)]
+pub(crate) fn shininess_powers<const N: usize>(b: &Lanes<N>, x: &[f32; N], lanes: Range<usize>) -> [f32; POW_CHUNK] {
+    let start = lanes.start;
+    assert!(lanes.len() <= POW_CHUNK);
+    let mut whole = [0u32; POW_CHUNK];
+    let mut base = [0.0f32; POW_CHUNK];
+    let (mut all, mut any, mut widest) = (true, false, 0u32);
+    for i in lanes.clone() {
+        let n = b.whole_shininess[i];
+        (whole[i - start], base[i - start]) = (n, x[i]);
+        (all, any, widest) = (all & (n != 0), any | (n != 0), widest | n);
+    }
+    let general = |powers: &mut [f32; POW_CHUNK]| {
+        for i in lanes.clone() {
+            powers[i - start] = pow(x[i], b.shininess[i]);
+        }
+    };
+    let mut powers = [0.0f32; POW_CHUNK];
+    if !any {
+        general(&mut powers);
+    } else {
+        powers = pow_whole_lanes(base, whole, u32::BITS - widest.leading_zeros());
+        if !all {
+            let mut fractional = [0.0f32; POW_CHUNK];
+            general(&mut fractional);
+            for k in 0..POW_CHUNK {
+                powers[k] = if whole[k] != 0 { powers[k] } else { fractional[k] };
+            }
+        }
+    }
+    powers
+}
+
 /// Compiles the function it wraps once per instruction set the renderer uses — AVX-512, AVX2,
 /// SSE4.2 (x86-64), NEON (aarch64), and the target's baseline — and picks the best one the CPU
 /// has at run time (the `multiversion` crate). Everything the function inlines is compiled for
@@ -255,7 +298,12 @@ mod tests {
                         color: rng.vec(0.0, 1.0),
                         emissive: Vec3::ZERO,
                         specular: rng.vec(0.0, 1.0),
-                        shininess: 1.0 + 100.0 * rng.next(),
+                        // Whole and fractional exponents mixed in each batch.
+                        shininess: if rng.next() < 0.5 {
+                            1.0 + 100.0 * rng.next()
+                        } else {
+                            (1.0 + 100.0 * rng.next()).round()
+                        },
                         ka: rng.next(),
                         kd: rng.next(),
                         ks: rng.next(),

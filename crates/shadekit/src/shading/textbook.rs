@@ -8,29 +8,58 @@
 //! ```
 //! Nothing is decoded, encoded or clamped here; resolve clips the sum per channel.
 
-use super::lanes::{shade_one, Lanes, Soa3};
+use super::lanes::{shade_one, shininess_powers, Lanes, Soa3, POW_CHUNK};
 use super::lights::{with_attenuation, LightSet, SurfaceMaterial};
-use super::transcendental::pow;
 use super::{spot_factor, Components, SurfacePoint};
 use crate::scene::{LightingModel, MaterialKind};
 use glam::Vec3;
 
-/// Adds lane `i`'s share of one light, unit `l` toward it (nothing where N·L ≤ 0, or where
-/// `on` is false: outside a spot's cone).
+/// What one light leaves of each lane for [`add_direct`]: the unit `l` toward it, its
+/// radiance there, whether it reaches the lane (outside a spot's cone it does not), and R·V.
+struct Incident<const N: usize> {
+    l: Soa3<N>,
+    radiance: Soa3<N>,
+    on: [bool; N],
+    rv: [f32; N],
+}
+
+impl<const N: usize> Incident<N> {
+    const ZERO: Self = Incident { l: Soa3::ZERO, radiance: Soa3::ZERO, on: [false; N], rv: [0.0; N] };
+
+    /// Records lane `i`'s light, with `max(0, R·V)` for R = 2(N·L)N − L.
+    #[inline(always)]
+    fn set(&mut self, b: &Lanes<N>, i: usize, l: Vec3, radiance: Vec3, on: bool) {
+        let (n, v) = (b.normal.get(i), b.view.get(i));
+        let r = 2.0 * n.dot(l) * n - l;
+        let rv = r.dot(v);
+        self.rv[i] = if rv > 0.0 { rv } else { 0.0 }; // f32::max(rv, 0), NaN → 0
+        self.l.set(i, l);
+        self.radiance.set(i, radiance);
+        self.on[i] = on;
+    }
+}
+
+/// Adds every lane's share of the light `t` was filled for (nothing where N·L ≤ 0, or where
+/// it does not reach): first every lane's `max(0, R·V)^α`, then the terms.
 #[inline(always)]
-fn add_direct<const N: usize>(b: &mut Lanes<N>, i: usize, l: Vec3, radiance: Vec3, on: bool) {
-    let (n, v) = (b.normal.get(i), b.view.get(i));
-    let nl = n.dot(l);
-    let diffuse = b.kd[i] * b.base_color.get(i) * radiance * nl;
-    let r = 2.0 * nl * n - l;
-    let rv = r.dot(v);
-    let rv = if rv > 0.0 { rv } else { 0.0 }; // f32::max(rv, 0), NaN → 0
-    let lobe = b.ks[i] * b.specular_color.get(i) * radiance * pow(rv, b.shininess[i]);
-    let specular = if b.has_specular[i] { lobe } else { Vec3::ZERO };
-    let lit = on && (nl > 0.0 || nl.is_nan()); // the scalar rule is `nl <= 0 → nothing`
-    let (dd, ds) = (b.diffuse.get(i), b.specular.get(i));
-    b.diffuse.set(i, if lit { dd + diffuse } else { dd });
-    b.specular.set(i, if lit { ds + specular } else { ds });
+fn add_direct<const N: usize>(b: &mut Lanes<N>, t: &Incident<N>) {
+    let mut powers = [0.0f32; N];
+    for start in (0..N).step_by(POW_CHUNK) {
+        let lanes = start..(start + POW_CHUNK).min(N);
+        let chunk = shininess_powers(b, &t.rv, lanes.clone());
+        powers[lanes.clone()].copy_from_slice(&chunk[..lanes.len()]);
+    }
+    for (i, &power) in powers.iter().enumerate() {
+        let (n, l, radiance) = (b.normal.get(i), t.l.get(i), t.radiance.get(i));
+        let nl = n.dot(l);
+        let diffuse = b.kd[i] * b.base_color.get(i) * radiance * nl;
+        let lobe = b.ks[i] * b.specular_color.get(i) * radiance * power;
+        let specular = if b.has_specular[i] { lobe } else { Vec3::ZERO };
+        let lit = t.on[i] & ((nl > 0.0) | nl.is_nan()); // the scalar rule is `nl <= 0 → nothing`
+        let (dd, ds) = (b.diffuse.get(i), b.specular.get(i));
+        b.diffuse.set(i, if lit { dd + diffuse } else { dd });
+        b.specular.set(i, if lit { ds + specular } else { ds });
+    }
 }
 
 /// The kernel: lights outside (directional, point, spot, as the lecture lists them), lanes
@@ -49,19 +78,22 @@ pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>) {
     }
     b.diffuse = Soa3::ZERO;
     b.specular = Soa3::ZERO;
+    let mut t = Incident::ZERO;
     for d in &lights.directionals {
         for i in 0..N {
-            add_direct(b, i, d.direction, d.color, true);
+            t.set(b, i, d.direction, d.color, true);
         }
+        add_direct(b, &t);
     }
     for pt in &lights.points {
         with_attenuation!(pt.falloff, |attenuation| {
             for i in 0..N {
                 let to_light = pt.position - b.position.get(i);
                 let dist = to_light.length();
-                add_direct(b, i, to_light / dist, pt.color * attenuation(dist), true);
+                t.set(b, i, to_light / dist, pt.color * attenuation(dist), true);
             }
         });
+        add_direct(b, &t);
     }
     for s in &lights.spots {
         with_attenuation!(s.falloff, |attenuation| {
@@ -70,9 +102,10 @@ pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>) {
                 let dist = to_light.length();
                 let l = to_light / dist;
                 let cone = spot_factor(s.cone_cos, s.penumbra_cos, l.dot(s.direction));
-                add_direct(b, i, l, s.color * attenuation(dist) * cone, cone > 0.0);
+                t.set(b, i, l, s.color * attenuation(dist) * cone, cone > 0.0);
             }
         });
+        add_direct(b, &t);
     }
     for i in 0..N {
         b.ambient.set(i, b.ka[i] * b.base_color.get(i) * b.ambient.get(i));

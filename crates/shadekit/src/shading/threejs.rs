@@ -7,13 +7,12 @@
 //! [`Components`] as ambient = indirect diffuse, diffuse = direct diffuse,
 //! specular = direct specular, emissive = total emissive radiance.
 
-use super::lanes::{shade_one, Lanes, Soa3};
+use super::lanes::{shade_one, shininess_powers, Lanes, Soa3, POW_CHUNK};
 use super::lights::{with_attenuation, LightSet, SurfaceMaterial};
-use super::transcendental::{exp2, pow, pow_whole_lanes};
+use super::transcendental::exp2;
 use super::{Components, SurfacePoint};
 use crate::scene::{LightingModel, MaterialKind};
 use glam::Vec3;
-use std::ops::Range;
 
 const RECIPROCAL_PI: f32 = std::f32::consts::FRAC_1_PI;
 
@@ -59,8 +58,9 @@ fn direct_diffuse<const N: usize>(b: &mut Lanes<N>, t: &mut DirectTerms<N>, i: u
     b.diffuse.set(i, if on { dd + irradiance * brdf_lambert } else { dd });
 }
 
-/// Lanes [`add_specular`] skips at a time when none of them gets a lobe.
-const SKIP_CHUNK: usize = 16;
+/// Lanes [`add_specular`] skips at a time when none of them gets a lobe (those whose powers
+/// [`shininess_powers`] computes at a time).
+const SKIP_CHUNK: usize = POW_CHUNK;
 
 /// Whether lane `i`'s specular sum stays exactly as it is for the light `t` was filled for:
 /// the light does not reach it, or its material has no lobe, or its irradiance is ±0 (it faces
@@ -82,45 +82,6 @@ fn adds_nothing<const N: usize>(b: &Lanes<N>, t: &DirectTerms<N>, i: usize) -> b
     !t.on[i] | !b.has_specular[i] | (dark & finite_factor)
 }
 
-/// `NH^s` of lanes `lanes` (at most [`SKIP_CHUNK`] of them, from index 0): by
-/// [`pow_whole`](super::transcendental::pow_whole)
-/// where `s` is a whole number up to [`WHOLE_MAX`](super::transcendental::WHOLE_MAX) (three.js's default 30 and most scenes'),
-/// else by [`pow`]. Each lane gets the function its own exponent picks; a chunk whose lanes
-/// all pick one computes only that one.
-#[inline(always)]
-fn lobe_powers<const N: usize>(b: &Lanes<N>, t: &DirectTerms<N>, lanes: Range<usize>) -> [f32; SKIP_CHUNK] {
-    let start = lanes.start;
-    let mut whole = [0u32; SKIP_CHUNK];
-    let (mut all, mut any, mut widest) = (true, false, 0u32);
-    for i in lanes.clone() {
-        let n = b.whole_shininess[i];
-        whole[i - start] = n;
-        (all, any, widest) = (all & (n != 0), any | (n != 0), widest | n);
-    }
-    let bits = u32::BITS - widest.leading_zeros();
-    let mut nh = [0.0f32; SKIP_CHUNK];
-    nh[..lanes.len()].copy_from_slice(&t.nh[lanes.clone()]);
-    let general = |powers: &mut [f32; SKIP_CHUNK]| {
-        for i in lanes.clone() {
-            powers[i - start] = pow(t.nh[i], b.shininess[i]);
-        }
-    };
-    let mut powers = [0.0f32; SKIP_CHUNK];
-    if !any {
-        general(&mut powers);
-    } else {
-        powers = pow_whole_lanes(nh, whole, bits);
-        if !all {
-            let mut fractional = [0.0f32; SKIP_CHUNK];
-            general(&mut fractional);
-            for k in 0..SKIP_CHUNK {
-                powers[k] = if whole[k] != 0 { powers[k] } else { fractional[k] };
-            }
-        }
-    }
-    powers
-}
-
 /// Adds every lane's specular lobe of the light `t` was filled for: three.js's normalised
 /// Blinn-Phong `F(VH) · (s/2 + 1)/π · NH^s / 4` times the irradiance. A chunk of lanes that
 /// all face away from the light is skipped ([`adds_nothing`]): the `pow` and `exp2` are most
@@ -132,7 +93,7 @@ fn add_specular<const N: usize>(b: &mut Lanes<N>, t: &DirectTerms<N>) {
         if lanes.clone().fold(true, |all, i| all & adds_nothing(b, t, i)) {
             continue;
         }
-        let powers = lobe_powers(b, t, lanes.clone());
+        let powers = shininess_powers(b, &t.nh, lanes.clone());
         for i in lanes {
             let shininess = b.shininess[i];
             let g = 0.25;
@@ -206,7 +167,7 @@ mod tests {
     use super::*;
     use crate::color::{linear_to_srgb, quantize_u8};
     use crate::shading::lights::DirectionalLight;
-    use crate::shading::transcendental::{pow_whole, whole_exponent};
+    use crate::shading::transcendental::{pow, pow_whole, whole_exponent};
 
     fn head_on(kind: MaterialKind) -> Components {
         let m = SurfaceMaterial {
