@@ -14,51 +14,56 @@ use super::{spot_factor, Components, SurfacePoint};
 use crate::scene::{LightingModel, MaterialKind};
 use glam::Vec3;
 
-/// What one light leaves of each lane for [`add_direct`]: the unit `l` toward it, its
-/// radiance there, whether it reaches the lane (outside a spot's cone it does not), and R·V.
+/// What one light leaves of each lane for [`add_direct`]: its radiance there, N·L, whether the lane gets anything of it (`lit`: N·L > 0 — or NaN, the
+/// scalar rule being `N·L ≤ 0 → nothing` — and the light reaches it, which outside a spot's
+/// cone it does not), and `max(0, R·V)`.
 struct Incident<const N: usize> {
-    l: Soa3<N>,
     radiance: Soa3<N>,
-    on: [bool; N],
+    nl: [f32; N],
+    lit: [bool; N],
     rv: [f32; N],
 }
 
 impl<const N: usize> Incident<N> {
-    const ZERO: Self = Incident { l: Soa3::ZERO, radiance: Soa3::ZERO, on: [false; N], rv: [0.0; N] };
+    const ZERO: Self = Incident { radiance: Soa3::ZERO, nl: [0.0; N], lit: [false; N], rv: [0.0; N] };
 
-    /// Records lane `i`'s light, with `max(0, R·V)` for R = 2(N·L)N − L.
+    /// Records lane `i`'s light, unit `l` toward it, with R = 2(N·L)N − L.
     #[inline(always)]
     fn set(&mut self, b: &Lanes<N>, i: usize, l: Vec3, radiance: Vec3, on: bool) {
         let (n, v) = (b.normal.get(i), b.view.get(i));
-        let r = 2.0 * n.dot(l) * n - l;
+        let nl = n.dot(l);
+        let r = 2.0 * nl * n - l;
         let rv = r.dot(v);
         self.rv[i] = if rv > 0.0 { rv } else { 0.0 }; // f32::max(rv, 0), NaN → 0
-        self.l.set(i, l);
         self.radiance.set(i, radiance);
-        self.on[i] = on;
+        self.nl[i] = nl;
+        self.lit[i] = on & ((nl > 0.0) | nl.is_nan());
     }
 }
 
-/// Adds every lane's share of the light `t` was filled for (nothing where N·L ≤ 0, or where
-/// it does not reach): first every lane's `max(0, R·V)^α`, then the terms.
+/// Adds every lane's share of the light `t` was filled for: first the `max(0, R·V)^α` of
+/// each chunk of lanes that has a lit one (a chunk with none adds nothing, whatever its
+/// powers: a surface's back to a light comes in whole patches), then the terms of the lit
+/// lanes.
 #[inline(always)]
 fn add_direct<const N: usize>(b: &mut Lanes<N>, t: &Incident<N>) {
     let mut powers = [0.0f32; N];
     for start in (0..N).step_by(POW_CHUNK) {
         let lanes = start..(start + POW_CHUNK).min(N);
+        if !t.lit[lanes.clone()].iter().fold(false, |any, &lit| any | lit) {
+            continue;
+        }
         let chunk = shininess_powers(b, &t.rv, lanes.clone());
         powers[lanes.clone()].copy_from_slice(&chunk[..lanes.len()]);
     }
     for (i, &power) in powers.iter().enumerate() {
-        let (n, l, radiance) = (b.normal.get(i), t.l.get(i), t.radiance.get(i));
-        let nl = n.dot(l);
+        let (nl, radiance) = (t.nl[i], t.radiance.get(i));
         let diffuse = b.kd[i] * b.base_color.get(i) * radiance * nl;
         let lobe = b.ks[i] * b.specular_color.get(i) * radiance * power;
         let specular = if b.has_specular[i] { lobe } else { Vec3::ZERO };
-        let lit = t.on[i] & ((nl > 0.0) | nl.is_nan()); // the scalar rule is `nl <= 0 → nothing`
         let (dd, ds) = (b.diffuse.get(i), b.specular.get(i));
-        b.diffuse.set(i, if lit { dd + diffuse } else { dd });
-        b.specular.set(i, if lit { ds + specular } else { ds });
+        b.diffuse.set(i, if t.lit[i] { dd + diffuse } else { dd });
+        b.specular.set(i, if t.lit[i] { ds + specular } else { ds });
     }
 }
 
