@@ -408,6 +408,17 @@ struct PixelCoords {
 /// Lanes [`LitBatch::queue_run`] writes at a time.
 const QUEUE_CHUNK: usize = 8;
 
+/// 0, 1, …, `QUEUE_CHUNK − 1`: a chunk's columns after its first.
+const CHUNK_STEPS: [f32; QUEUE_CHUNK] = {
+    let mut steps = [0.0; QUEUE_CHUNK];
+    let mut j = 0;
+    while j < QUEUE_CHUNK {
+        steps[j] = j as f32;
+        j += 1;
+    }
+    steps
+};
+
 /// Up to [`BATCH`] pixels waiting for their lighting, as lanes.
 ///
 /// Pixels come in as row runs ([`LitBatch::queue_run`]), whose lanes get their coordinates;
@@ -478,17 +489,21 @@ impl LitBatch {
     pub fn queue_run(&mut self, s: &TriangleShader, x0: u32, py: u32, count: usize) {
         let start = self.lanes.len;
         assert!(start + count <= BATCH, "the caller splits runs to fit the batch");
-        let (x, y) = ((x0 - s.origin.0) as i32, (py - s.origin.1) as f32);
-        // Whole chunks (fixed-size loops, a few vector stores each); the lanes written past
-        // the run are not queued, and the next run or nothing reads them.
-        for c in (0..count).step_by(QUEUE_CHUNK) {
+        // Whole numbers below 2¹⁶, so the float additions below are exact.
+        let (x, y) = ((x0 - s.origin.0) as f32, (py - s.origin.1) as f32);
+        // Whole chunks (fixed-size loops, a vector add and a few stores each); the lanes
+        // written past the run are not queued, and the next run or nothing reads them.
+        let mut c = 0;
+        while c < count {
             let lanes = start + c..start + c + QUEUE_CHUNK;
             let xs: &mut [f32; QUEUE_CHUNK] = (&mut self.at.x[lanes.clone()]).try_into().expect("a whole chunk");
             let ys: &mut [f32; QUEUE_CHUNK] = (&mut self.at.y[lanes]).try_into().expect("a whole chunk");
+            let first = x + c as f32;
             for j in 0..QUEUE_CHUNK {
-                xs[j] = (x + (c + j) as i32) as f32;
+                xs[j] = first + CHUNK_STEPS[j];
                 ys[j] = y;
             }
+            c += QUEUE_CHUNK;
         }
         self.lanes.len += count;
         self.runs.push((x0, py, count as u32));
