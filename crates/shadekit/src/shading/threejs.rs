@@ -9,17 +9,18 @@
 
 use super::lanes::{shade_one, shininess_powers, Lanes, Soa3, POW_CHUNK};
 use super::lights::{with_attenuation, LightSet, SurfaceMaterial};
-use super::transcendental::exp2;
+use super::transcendental::exp2_within_160;
 use super::{Components, SurfacePoint};
 use crate::scene::{LightingModel, MaterialKind};
 use glam::Vec3;
 
 const RECIPROCAL_PI: f32 = std::f32::consts::FRAC_1_PI;
 
-/// `F_Schlick(f0, f90 = 1, dotVH)` in three.js's exp2 form.
+/// `F_Schlick(f0, f90 = 1, dotVH)` in three.js's exp2 form, for `vh` in [0, 1] or NaN (the
+/// clamped cosine), where the exponent lies in [−12.6, 0] or is NaN.
 #[inline(always)]
 fn fresnel(f0: Vec3, vh: f32) -> Vec3 {
-    let f = exp2((-5.55473 * vh - 6.98316) * vh);
+    let f = exp2_within_160((-5.55473 * vh - 6.98316) * vh);
     f0 * (1.0 - f) + Vec3::splat(f)
 }
 

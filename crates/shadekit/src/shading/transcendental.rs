@@ -117,6 +117,18 @@ pub fn exp2(t: f32) -> f32 {
     }
 }
 
+/// [`exp2`] for `t` in [−160, 160] or NaN (the Fresnel term's `t`, which lies in [−12.6, 0]):
+/// the same bits there, without the clamp to that range.
+#[inline(always)]
+pub fn exp2_within_160(t: f32) -> f32 {
+    let r = exp2_in_range(t as f64) as f32;
+    if t.is_nan() {
+        f32::NAN
+    } else {
+        r
+    }
+}
+
 /// `x^y` for `x ≥ 0` (what the shading models raise: clamped cosines and distances), with
 /// C's special values there: `x^0 = 1` (also for NaN x), `1^y = 1`, `0^y` = 0 / ∞ for y > 0 /
 /// y < 0, `∞^y` = ∞ / 0, NaN for NaN; negative x gives NaN.
@@ -353,6 +365,17 @@ mod tests {
             off += (got != reference) as u32;
         }
         assert!(off < 25, "{off} of 250000 not correctly rounded");
+    }
+
+    #[test]
+    fn exp2_within_160_is_exp2_there() {
+        for t in samples(100_000, -160.0, 160.0, 31).chain(samples(50_000, -13.0, 0.0, 32)) {
+            assert_eq!(exp2_within_160(t).to_bits(), exp2(t).to_bits(), "at {t}");
+        }
+        for t in [-160.0, 160.0, 0.0, -0.0, -12.54] {
+            assert_eq!(exp2_within_160(t).to_bits(), exp2(t).to_bits(), "at {t}");
+        }
+        assert_eq!(exp2_within_160(f32::NAN).to_bits(), exp2(f32::NAN).to_bits());
     }
 
     #[test]
