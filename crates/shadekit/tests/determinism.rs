@@ -78,6 +78,42 @@ fn the_colour_image_does_not_depend_on_the_other_layers_asked_for() {
 }
 
 #[test]
+fn gouraud_pixels_without_emission_encode_the_same_whether_the_term_is_interpolated_or_not() {
+    // A colour-only frame gives Gouraud pixels of a material that emits nothing +0 as their
+    // emitted term instead of interpolating its zero planes (±0): no byte may change, also where
+    // the other terms are all zero (no light, or only one from behind), in both models.
+    use glam::{DVec3, Vec3};
+    use shadekit::scene::{LightKind, LightingModel, Shading};
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let base = load(&repo.join("examples/scenes/shading-modes.json"), &Limits::default()).unwrap();
+    for model in [LightingModel::ThreeJs, LightingModel::Textbook] {
+        for lights in ["as given", "none", "from behind"] {
+            let mut scene = base.clone();
+            scene.model = model;
+            for m in scene.materials.iter_mut() {
+                (m.shading, m.emissive) = (Shading::Gouraud, Vec3::ZERO);
+            }
+            match lights {
+                "none" => scene.lights.clear(),
+                "from behind" => {
+                    scene.lights.retain(|l| matches!(l.kind, LightKind::Directional { .. }));
+                    for l in scene.lights.iter_mut() {
+                        l.kind = LightKind::Directional { position: DVec3::new(0.0, 0.0, -10.0), target: DVec3::ZERO };
+                    }
+                }
+                _ => {}
+            }
+            let colour_only = render(&scene, &RenderOptions::default()).unwrap();
+            let with_layers =
+                render(&scene, &RenderOptions { aovs: Aov::ALL.to_vec(), float_layers: true, ..Default::default() })
+                    .unwrap();
+            assert!(colour_only.color == with_layers.color, "{model:?}, lights {lights}");
+            assert_eq!(colour_only.report, with_layers.report, "{model:?}, lights {lights}");
+        }
+    }
+}
+
+#[test]
 fn frames_that_reuse_the_last_frames_buffers_are_the_same_bytes() {
     // A renderer reuses each frame's vertex outputs and triangle chunks for the next.
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");

@@ -75,7 +75,19 @@ pub struct TriangleShader<'a> {
     position: Option<Plane<Vec3>>,
     normal: Option<Plane<Vec3>>,
     color: Option<Plane<Vec3>>,
-    gouraud: Option<[Plane<Vec3>; 4]>,
+    gouraud: Option<GouraudPlanes>,
+}
+
+/// A Gouraud triangle's term planes.
+#[derive(Clone, Copy)]
+struct GouraudPlanes {
+    /// Ambient, diffuse, specular, lit at the vertices.
+    lit: [Plane<Vec3>; 3],
+    /// The emitted term; `None` where it is zero and only the colour image is made: then its
+    /// pixels get +0 instead of the interpolated ±0. The two differ only in the sign of a zero,
+    /// and only where the other terms sum to −0, which encodes to the same byte as +0 (and a
+    /// non-finite sum stays non-finite: the other terms are interpolated with the same divisor).
+    emitted: Option<Plane<Vec3>>,
 }
 
 impl TriangleShader<'_> {
@@ -130,12 +142,19 @@ impl Prepared<'_> {
             let per_vertex = if t.back_facing() { &verts.gouraud_back } else { &verts.gouraud_front };
             let g = per_vertex.as_ref().expect("gouraud results for the drawn side");
             let emissive = self.materials[draw.material].emissive;
-            Some([
-                attribute_plane(&w, t, idx, |i| g[i].ambient),
-                attribute_plane(&w, t, idx, |i| g[i].diffuse),
-                attribute_plane(&w, t, idx, |i| g[i].specular),
-                attribute_plane(&w, t, idx, |_| emissive),
-            ])
+            // A frame that is only the colour image (the draw keeps no positions then) reads the
+            // emitted term only in the sum, where a zero one adds nothing (see
+            // `GouraudPlanes::emitted`).
+            let emitted =
+                (position.is_some() || emissive != Vec3::ZERO).then(|| attribute_plane(&w, t, idx, |_| emissive));
+            Some(GouraudPlanes {
+                lit: [
+                    attribute_plane(&w, t, idx, |i| g[i].ambient),
+                    attribute_plane(&w, t, idx, |i| g[i].diffuse),
+                    attribute_plane(&w, t, idx, |i| g[i].specular),
+                ],
+                emitted,
+            })
         } else {
             None
         };
@@ -210,17 +229,20 @@ impl Prepared<'_> {
             return;
         }
         assert!(batch.kind == BatchKind::Gouraud, "the caller starts a Gouraud batch");
-        let terms = *s.gouraud.as_ref().expect("gouraud planes for a gouraud draw");
+        let planes = *s.gouraud.as_ref().expect("gouraud planes for a gouraud draw");
         // A draw keeps its view positions and normals exactly when something reads them.
         debug_assert_eq!(geometry, s.position.is_some() && s.normal.is_some());
         let triangle = GouraudTriangle {
             divisor: s.divisor,
             position: s.position.unwrap_or_default(),
             normal: s.normal.unwrap_or_default(),
-            terms,
+            lit: planes.lit,
+            emitted: planes.emitted.unwrap_or_default(),
             sign: if s.back_facing { -1.0 } else { 1.0 },
         };
-        interpolate_gouraud_lanes(&triangle, &batch.at, lanes.clone(), geometry, &mut batch.lanes, &mut batch.emissive);
+        let emitted = planes.emitted.is_some();
+        let b = &mut batch.lanes;
+        interpolate_gouraud_lanes(&triangle, &batch.at, lanes.clone(), geometry, emitted, b, &mut batch.emissive);
         // The interpolated emitted term overwrote what `fill_material` left there.
         batch.material_from = None;
         batch.gathered = lanes.end;
@@ -336,34 +358,38 @@ struct GouraudTriangle {
     divisor: Plane<f32>,
     position: Plane<Vec3>,
     normal: Plane<Vec3>,
-    /// Ambient, diffuse, specular, emitted.
-    terms: [Plane<Vec3>; 4],
+    /// Ambient, diffuse, specular.
+    lit: [Plane<Vec3>; 3],
+    /// Zero where not `emitted` (see [`GouraudPlanes::emitted`]).
+    emitted: Plane<Vec3>,
     sign: f32,
 }
 
 simd_dispatch! {
     /// The four terms (and with `geometry` the position and normal) of the pixels at `at` in
-    /// `lanes`, of a Gouraud triangle, into the same lanes of `b` (and `emissive`), in SIMD
-    /// lanes. (Writing through the two structs, at indices the assert bounds, is what lets the
+    /// `lanes`, of a Gouraud triangle, into the same lanes of `b` (and `emissive`: +0 unless
+    /// `emitted`), in SIMD lanes. (Writing through the two structs, at indices the assert bounds, is what lets the
     /// compiler vectorise: 18 separate output slices would each need a run-time overlap check.)
     fn interpolate_gouraud_lanes(
         run: &GouraudTriangle,
         at: &PixelCoords,
         lanes: std::ops::Range<usize>,
         geometry: bool,
+        emitted: bool,
         b: &mut Lanes<BATCH>,
         emissive: &mut Soa3<BATCH>,
     ) {
-        if geometry {
-            interpolate_gouraud::<true>(run, at, lanes, b, emissive)
-        } else {
-            interpolate_gouraud::<false>(run, at, lanes, b, emissive)
+        match (geometry, emitted) {
+            // (A frame with more than the colour image always interpolates the emitted term.)
+            (true, _) => interpolate_gouraud::<true, true>(run, at, lanes, b, emissive),
+            (false, true) => interpolate_gouraud::<false, true>(run, at, lanes, b, emissive),
+            (false, false) => interpolate_gouraud::<false, false>(run, at, lanes, b, emissive),
         }
     }
 }
 
 #[inline(always)]
-fn interpolate_gouraud<const GEOMETRY: bool>(
+fn interpolate_gouraud<const GEOMETRY: bool, const EMITTED: bool>(
     run: &GouraudTriangle,
     at: &PixelCoords,
     lanes: std::ops::Range<usize>,
@@ -372,7 +398,7 @@ fn interpolate_gouraud<const GEOMETRY: bool>(
 ) {
     let (start, n) = (lanes.start, lanes.len());
     assert!(start + n <= BATCH, "lanes within the batch");
-    let [ta, td, ts, te] = run.terms;
+    let ([ta, td, ts], te) = (run.lit, run.emitted);
     // Lane numbers bounded in the loop condition, as in `interpolate`.
     for k in start..(start + n).min(BATCH) {
         let (x, y) = (at.x[k], at.y[k]);
@@ -384,7 +410,7 @@ fn interpolate_gouraud<const GEOMETRY: bool>(
         b.ambient.set(k, ta.at(x, y) * inv);
         b.diffuse.set(k, td.at(x, y) * inv);
         b.specular.set(k, ts.at(x, y) * inv);
-        emissive.set(k, te.at(x, y) * inv);
+        emissive.set(k, if EMITTED { te.at(x, y) * inv } else { Vec3::ZERO });
     }
 }
 
