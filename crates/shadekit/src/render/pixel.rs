@@ -241,10 +241,15 @@ impl Prepared<'_> {
             sign: if s.back_facing { -1.0 } else { 1.0 },
         };
         let emitted = planes.emitted.is_some();
-        let b = &mut batch.lanes;
-        interpolate_gouraud_lanes(&triangle, &batch.at, lanes.clone(), geometry, emitted, b, &mut batch.emissive);
-        // The interpolated emitted term overwrote what `fill_material` left there.
-        batch.material_from = None;
+        if geometry {
+            interpolate_gouraud(&triangle, &batch.at, lanes.clone(), &mut batch.lanes, &mut batch.emissive);
+            // The interpolated emitted term overwrote what `fill_material` left there.
+            batch.material_from = None;
+        } else {
+            // Only the colour image reads the lanes: their sums are all it needs.
+            sum_gouraud(&triangle, &batch.at, lanes.clone(), emitted, &mut batch.sum);
+            batch.summed = true;
+        }
         batch.gathered = lanes.end;
     }
 
@@ -366,51 +371,71 @@ struct GouraudTriangle {
 }
 
 simd_dispatch! {
-    /// The four terms (and with `geometry` the position and normal) of the pixels at `at` in
-    /// `lanes`, of a Gouraud triangle, into the same lanes of `b` (and `emissive`: +0 unless
-    /// `emitted`), in SIMD lanes. (Writing through the two structs, at indices the assert bounds, is what lets the
-    /// compiler vectorise: 18 separate output slices would each need a run-time overlap check.)
-    fn interpolate_gouraud_lanes(
+    /// The four terms, the position and the normal of the pixels at `at` in `lanes`, of a
+    /// Gouraud triangle, into the same lanes of `b` (and `emissive`), in SIMD lanes. (Writing
+    /// through the two structs, at indices the assert bounds, is what lets the compiler
+    /// vectorise: 18 separate output slices would each need a run-time overlap check.)
+    fn interpolate_gouraud(
         run: &GouraudTriangle,
         at: &PixelCoords,
         lanes: std::ops::Range<usize>,
-        geometry: bool,
-        emitted: bool,
         b: &mut Lanes<BATCH>,
         emissive: &mut Soa3<BATCH>,
     ) {
-        match (geometry, emitted) {
-            // (A frame with more than the colour image always interpolates the emitted term.)
-            (true, _) => interpolate_gouraud::<true, true>(run, at, lanes, b, emissive),
-            (false, true) => interpolate_gouraud::<false, true>(run, at, lanes, b, emissive),
-            (false, false) => interpolate_gouraud::<false, false>(run, at, lanes, b, emissive),
+        let (start, n) = (lanes.start, lanes.len());
+        assert!(start + n <= BATCH, "lanes within the batch");
+        let ([ta, td, ts], te) = (run.lit, run.emitted);
+        // Lane numbers bounded in the loop condition, as in `interpolate`.
+        for k in start..(start + n).min(BATCH) {
+            let (x, y) = (at.x[k], at.y[k]);
+            let inv = 1.0 / run.divisor.at(x, y);
+            b.position.set(k, run.position.at(x, y) * inv);
+            b.normal.set(k, run.normal.at(x, y).normalize_or_zero() * run.sign);
+            b.ambient.set(k, ta.at(x, y) * inv);
+            b.diffuse.set(k, td.at(x, y) * inv);
+            b.specular.set(k, ts.at(x, y) * inv);
+            emissive.set(k, te.at(x, y) * inv);
+        }
+    }
+}
+
+simd_dispatch! {
+    /// For the colour image alone: the sum of the four terms of the pixels at `at` in `lanes`
+    /// of a Gouraud triangle, into the same lanes of `sum` — [`Components::sum`] of the terms
+    /// [`interpolate_gouraud`] gives, operation for operation, but without storing the terms
+    /// and loading them back. Without `emitted`, the zero emitted term is not added (see
+    /// [`GouraudPlanes::emitted`]).
+    fn sum_gouraud(
+        run: &GouraudTriangle,
+        at: &PixelCoords,
+        lanes: std::ops::Range<usize>,
+        emitted: bool,
+        sum: &mut Soa3<BATCH>,
+    ) {
+        if emitted {
+            sum_gouraud_lanes::<true>(run, at, lanes, sum)
+        } else {
+            sum_gouraud_lanes::<false>(run, at, lanes, sum)
         }
     }
 }
 
 #[inline(always)]
-fn interpolate_gouraud<const GEOMETRY: bool, const EMITTED: bool>(
+fn sum_gouraud_lanes<const EMITTED: bool>(
     run: &GouraudTriangle,
     at: &PixelCoords,
     lanes: std::ops::Range<usize>,
-    b: &mut Lanes<BATCH>,
-    emissive: &mut Soa3<BATCH>,
+    sum: &mut Soa3<BATCH>,
 ) {
     let (start, n) = (lanes.start, lanes.len());
     assert!(start + n <= BATCH, "lanes within the batch");
     let ([ta, td, ts], te) = (run.lit, run.emitted);
-    // Lane numbers bounded in the loop condition, as in `interpolate`.
     for k in start..(start + n).min(BATCH) {
         let (x, y) = (at.x[k], at.y[k]);
         let inv = 1.0 / run.divisor.at(x, y);
-        if GEOMETRY {
-            b.position.set(k, run.position.at(x, y) * inv);
-            b.normal.set(k, run.normal.at(x, y).normalize_or_zero() * run.sign);
-        }
-        b.ambient.set(k, ta.at(x, y) * inv);
-        b.diffuse.set(k, td.at(x, y) * inv);
-        b.specular.set(k, ts.at(x, y) * inv);
-        emissive.set(k, if EMITTED { te.at(x, y) * inv } else { Vec3::ZERO });
+        // `Components::sum`'s order: diffuse + ambient + specular + emitted.
+        let lit = td.at(x, y) * inv + ta.at(x, y) * inv + ts.at(x, y) * inv;
+        sum.set(k, if EMITTED { lit + te.at(x, y) * inv } else { lit });
     }
 }
 
@@ -459,6 +484,10 @@ pub struct LitBatch {
     gathered: usize,
     /// Each lane's emitted term (its material's).
     emissive: Soa3<BATCH>,
+    /// A Gouraud batch for the colour image alone: each lane's sum of its terms, which are not
+    /// kept ([`sum_gouraud`]); `summed` says the batch's lanes hold these.
+    sum: Soa3<BATCH>,
+    summed: bool,
     /// The row runs the lanes came from, in lane order: `(x0, y, count)`.
     runs: Vec<(u32, u32, u32)>,
     /// `(material, lane)`: lanes `lane..BATCH` hold that material's parameters (see
@@ -474,6 +503,8 @@ impl Default for LitBatch {
             at: PixelCoords { x: [0.0; BATCH + QUEUE_CHUNK], y: [0.0; BATCH + QUEUE_CHUNK] },
             gathered: 0,
             emissive: Soa3::ZERO,
+            sum: Soa3::ZERO,
+            summed: false,
             runs: Vec::with_capacity(BATCH),
             material_from: None,
         }
@@ -547,6 +578,7 @@ impl LitBatch {
 
     pub fn clear(&mut self) {
         self.lanes.len = 0;
+        self.summed = false;
         self.gathered = 0;
         self.runs.clear();
     }
@@ -568,9 +600,15 @@ impl LitBatch {
         })
     }
 
-    /// Lane `i`'s terms, once lit.
+    /// The lanes' sums of their terms, where the batch holds only those (see [`sum_gouraud`]).
+    pub fn sums(&self) -> Option<&Soa3<BATCH>> {
+        self.summed.then_some(&self.sum)
+    }
+
+    /// Lane `i`'s terms, once lit (not of a summed batch).
     #[inline]
     pub fn components(&self, i: usize) -> Components {
+        debug_assert!(!self.summed, "a summed batch keeps no terms");
         self.lanes.components(i, self.emissive.get(i))
     }
 

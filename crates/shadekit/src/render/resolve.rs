@@ -172,8 +172,17 @@ simd_dispatch! {
 
 #[inline(always)]
 fn encode_each(batch: &LitBatch, out: &mut LaneBytes, encode: impl Fn(Vec3) -> [u8; 3]) {
+    match batch.sums() {
+        Some(sums) => encode_sums(|i| sums.get(i), out, encode),
+        None => encode_sums(|i| batch.components(i).sum(), out, encode),
+    }
+}
+
+/// [`encode_each`]'s loop, given each lane's sum of its terms.
+#[inline(always)]
+fn encode_sums(sum: impl Fn(usize) -> Vec3, out: &mut LaneBytes, encode: impl Fn(Vec3) -> [u8; 3]) {
     for i in 0..BATCH {
-        let sum = batch.components(i).sum();
+        let sum = sum(i);
         let finite = sum.is_finite();
         let rgb = encode(sum);
         out.finite[i] = finite;
