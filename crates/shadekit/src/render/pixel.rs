@@ -442,9 +442,9 @@ fn sum_gouraud_lanes<const EMITTED: bool>(
 /// What a [`LitBatch`]'s lanes hold.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BatchKind {
-    /// Surface points to light ([`Prepared::gather_lit_run`]).
+    /// Surface points to light ([`Prepared::gather_lit`]).
     Lit,
-    /// Terms interpolated from lit vertices ([`Prepared::gather_gouraud_run`]): nothing to light.
+    /// Terms interpolated from lit vertices ([`Prepared::gather_gouraud`]): nothing to light.
     Gouraud,
 }
 
