@@ -433,7 +433,7 @@ fn sum_gouraud_lanes<const EMITTED: bool>(
     for k in start..(start + n).min(BATCH) {
         let (x, y) = (at.x[k], at.y[k]);
         let inv = 1.0 / run.divisor.at(x, y);
-        // `Components::sum`'s order: diffuse + ambient + specular + emitted.
+        // `Components::sum`'s grouping: ((diffuse + ambient) + specular) + emitted.
         let lit = td.at(x, y) * inv + ta.at(x, y) * inv + ts.at(x, y) * inv;
         sum.set(k, if EMITTED { lit + te.at(x, y) * inv } else { lit });
     }
@@ -619,6 +619,76 @@ impl LitBatch {
             components: self.components(i),
             normal: self.lanes.normal.get(i),
             view_depth: -self.lanes.position.z[i],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small deterministic generator (an LCG's high bits).
+    struct Rng(u64);
+
+    impl Rng {
+        fn next(&mut self) -> f32 {
+            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (self.0 >> 40) as f32 / (1u64 << 24) as f32
+        }
+
+        /// Magnitudes from 1e-6 to 1e2, either sign, and some exact zeros.
+        fn value(&mut self) -> f32 {
+            let v = (self.next() * 2.0 - 1.0) * 10f32.powf(self.next() * 8.0 - 6.0);
+            if self.next() < 0.1 {
+                0.0
+            } else {
+                v
+            }
+        }
+
+        fn vec(&mut self) -> Vec3 {
+            Vec3::new(self.value(), self.value(), self.value())
+        }
+
+        fn plane(&mut self) -> Plane<Vec3> {
+            Plane { c: self.vec(), dx: self.vec(), dy: self.vec() }
+        }
+    }
+
+    #[test]
+    fn a_gouraud_lanes_sum_is_the_sum_of_its_interpolated_terms_bit_for_bit() {
+        let mut rng = Rng(0x5EED_0F6A);
+        let mut at = PixelCoords { x: [0.0; BATCH + QUEUE_CHUNK], y: [0.0; BATCH + QUEUE_CHUNK] };
+        for k in 0..BATCH {
+            (at.x[k], at.y[k]) = ((rng.next() * 64.0).floor(), (rng.next() * 64.0).floor());
+        }
+        for round in 0..200 {
+            let zero = Plane { c: Vec3::ZERO, dx: Vec3::ZERO, dy: Vec3::ZERO };
+            let emitted = round % 2 == 0;
+            let run = GouraudTriangle {
+                // A divisor that stays positive over the tile, as a triangle's does.
+                divisor: Plane { c: 0.5 + rng.next(), dx: rng.next() * 1e-3, dy: rng.next() * 1e-3 },
+                position: rng.plane(),
+                normal: rng.plane(),
+                lit: [rng.plane(), rng.plane(), rng.plane()],
+                emitted: if emitted { rng.plane() } else { zero },
+                sign: 1.0,
+            };
+            let lanes = 3..BATCH - 5;
+            let (mut b, mut emissive) = (Lanes::<BATCH>::default(), Soa3::ZERO);
+            interpolate_gouraud(&run, &at, lanes.clone(), &mut b, &mut emissive);
+            let mut sum = Soa3::ZERO;
+            sum_gouraud(&run, &at, lanes.clone(), emitted, &mut sum);
+            for k in lanes {
+                let terms = b.components(k, emissive.get(k)).sum();
+                let got = sum.get(k);
+                if emitted {
+                    assert_eq!(got.to_array().map(f32::to_bits), terms.to_array().map(f32::to_bits), "lane {k}");
+                } else {
+                    // The zero emitted term is not added: the same value, a zero's sign aside.
+                    assert_eq!(got, terms, "lane {k}");
+                }
+            }
         }
     }
 }
