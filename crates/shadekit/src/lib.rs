@@ -14,3 +14,5 @@ pub mod raster;
 pub mod render;
 pub mod scene;
 pub mod shading;
+#[cfg(test)]
+mod test_rng;

@@ -236,18 +236,16 @@ impl Prepared<'_> {
             divisor: s.divisor,
             position: s.position.unwrap_or_default(),
             normal: s.normal.unwrap_or_default(),
-            lit: planes.lit,
-            emitted: planes.emitted.unwrap_or_default(),
+            planes,
             sign: if s.back_facing { -1.0 } else { 1.0 },
         };
-        let emitted = planes.emitted.is_some();
         if geometry {
             interpolate_gouraud(&triangle, &batch.at, lanes.clone(), &mut batch.lanes, &mut batch.emissive);
             // The interpolated emitted term overwrote what `fill_material` left there.
             batch.material_from = None;
         } else {
             // Only the colour image reads the lanes: their sums are all it needs.
-            sum_gouraud(&triangle, &batch.at, lanes.clone(), emitted, &mut batch.sum);
+            sum_gouraud(&triangle, &batch.at, lanes.clone(), &mut batch.sum);
             batch.summed = true;
         }
         batch.gathered = lanes.end;
@@ -363,10 +361,7 @@ struct GouraudTriangle {
     divisor: Plane<f32>,
     position: Plane<Vec3>,
     normal: Plane<Vec3>,
-    /// Ambient, diffuse, specular.
-    lit: [Plane<Vec3>; 3],
-    /// Zero where not `emitted` (see [`GouraudPlanes::emitted`]).
-    emitted: Plane<Vec3>,
+    planes: GouraudPlanes,
     sign: f32,
 }
 
@@ -384,7 +379,9 @@ simd_dispatch! {
     ) {
         let (start, n) = (lanes.start, lanes.len());
         assert!(start + n <= BATCH, "lanes within the batch");
-        let ([ta, td, ts], te) = (run.lit, run.emitted);
+        let [ta, td, ts] = run.planes.lit;
+        // A frame with more than the colour image always interpolates the emitted term.
+        let te = run.planes.emitted.expect("the emitted plane where the terms are kept");
         // Lane numbers bounded in the loop condition, as in `interpolate`.
         for k in start..(start + n).min(BATCH) {
             let (x, y) = (at.x[k], at.y[k]);
@@ -403,19 +400,12 @@ simd_dispatch! {
     /// For the colour image alone: the sum of the four terms of the pixels at `at` in `lanes`
     /// of a Gouraud triangle, into the same lanes of `sum` — [`Components::sum`] of the terms
     /// [`interpolate_gouraud`] gives, operation for operation, but without storing the terms
-    /// and loading them back. Without `emitted`, the zero emitted term is not added (see
-    /// [`GouraudPlanes::emitted`]).
-    fn sum_gouraud(
-        run: &GouraudTriangle,
-        at: &PixelCoords,
-        lanes: std::ops::Range<usize>,
-        emitted: bool,
-        sum: &mut Soa3<BATCH>,
-    ) {
-        if emitted {
-            sum_gouraud_lanes::<true>(run, at, lanes, sum)
-        } else {
-            sum_gouraud_lanes::<false>(run, at, lanes, sum)
+    /// and loading them back. Without an emitted plane, the zero emitted term is not added
+    /// (see [`GouraudPlanes::emitted`]).
+    fn sum_gouraud(run: &GouraudTriangle, at: &PixelCoords, lanes: std::ops::Range<usize>, sum: &mut Soa3<BATCH>) {
+        match run.planes.emitted {
+            Some(te) => sum_gouraud_lanes::<true>(run, te, at, lanes, sum),
+            None => sum_gouraud_lanes::<false>(run, Plane::default(), at, lanes, sum),
         }
     }
 }
@@ -423,13 +413,14 @@ simd_dispatch! {
 #[inline(always)]
 fn sum_gouraud_lanes<const EMITTED: bool>(
     run: &GouraudTriangle,
+    te: Plane<Vec3>,
     at: &PixelCoords,
     lanes: std::ops::Range<usize>,
     sum: &mut Soa3<BATCH>,
 ) {
     let (start, n) = (lanes.start, lanes.len());
     assert!(start + n <= BATCH, "lanes within the batch");
-    let ([ta, td, ts], te) = (run.lit, run.emitted);
+    let [ta, td, ts] = run.planes.lit;
     for k in start..(start + n).min(BATCH) {
         let (x, y) = (at.x[k], at.y[k]);
         let inv = 1.0 / run.divisor.at(x, y);
@@ -626,33 +617,22 @@ impl LitBatch {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_rng::Rng;
 
-    /// A small deterministic generator (an LCG's high bits).
-    struct Rng(u64);
-
-    impl Rng {
-        fn next(&mut self) -> f32 {
-            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    /// Magnitudes from 1e-6 to 1e2, either sign, and some exact zeros.
+    fn value(rng: &mut Rng) -> f32 {
+        let v = (rng.next() * 2.0 - 1.0) * 10f32.powf(rng.next() * 8.0 - 6.0);
+        if rng.next() < 0.1 {
+            0.0
+        } else {
+            v
         }
+    }
 
-        /// Magnitudes from 1e-6 to 1e2, either sign, and some exact zeros.
-        fn value(&mut self) -> f32 {
-            let v = (self.next() * 2.0 - 1.0) * 10f32.powf(self.next() * 8.0 - 6.0);
-            if self.next() < 0.1 {
-                0.0
-            } else {
-                v
-            }
-        }
-
-        fn vec(&mut self) -> Vec3 {
-            Vec3::new(self.value(), self.value(), self.value())
-        }
-
-        fn plane(&mut self) -> Plane<Vec3> {
-            Plane { c: self.vec(), dx: self.vec(), dy: self.vec() }
-        }
+    /// A plane whose coefficients are [`value`]s.
+    fn plane(rng: &mut Rng) -> Plane<Vec3> {
+        let mut vec = || Vec3::new(value(rng), value(rng), value(rng));
+        Plane { c: vec(), dx: vec(), dy: vec() }
     }
 
     #[test]
@@ -668,17 +648,24 @@ mod tests {
             let run = GouraudTriangle {
                 // A divisor that stays positive over the tile, as a triangle's does.
                 divisor: Plane { c: 0.5 + rng.next(), dx: rng.next() * 1e-3, dy: rng.next() * 1e-3 },
-                position: rng.plane(),
-                normal: rng.plane(),
-                lit: [rng.plane(), rng.plane(), rng.plane()],
-                emitted: if emitted { rng.plane() } else { zero },
+                position: plane(&mut rng),
+                normal: plane(&mut rng),
+                planes: GouraudPlanes {
+                    lit: [plane(&mut rng), plane(&mut rng), plane(&mut rng)],
+                    emitted: Some(if emitted { plane(&mut rng) } else { zero }),
+                },
                 sign: 1.0,
+            };
+            // Without an emitted term the sum skips it; the terms interpolate its zero plane.
+            let summed = GouraudTriangle {
+                planes: GouraudPlanes { emitted: emitted.then_some(run.planes.emitted.unwrap()), ..run.planes },
+                ..run
             };
             let lanes = 3..BATCH - 5;
             let (mut b, mut emissive) = (Lanes::<BATCH>::default(), Soa3::ZERO);
             interpolate_gouraud(&run, &at, lanes.clone(), &mut b, &mut emissive);
             let mut sum = Soa3::ZERO;
-            sum_gouraud(&run, &at, lanes.clone(), emitted, &mut sum);
+            sum_gouraud(&summed, &at, lanes.clone(), &mut sum);
             for k in lanes {
                 let terms = b.components(k, emissive.get(k)).sum();
                 let got = sum.get(k);

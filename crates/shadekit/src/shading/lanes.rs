@@ -238,18 +238,7 @@ pub fn shade_one(model: LightingModel, m: &SurfaceMaterial, lights: &LightSet, p
 mod tests {
     use super::*;
     use crate::shading::lights::{DirectionalLight, Falloff, HemisphereLight, PointLight, SpotLight};
-
-    /// A reproducible stream in [0, 1).
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f32 {
-            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (self.0 >> 40) as f32 / (1u64 << 24) as f32
-        }
-        fn vec(&mut self, lo: f32, hi: f32) -> Vec3 {
-            Vec3::new(self.next(), self.next(), self.next()) * (hi - lo) + Vec3::splat(lo)
-        }
-    }
+    use crate::test_rng::Rng;
 
     /// Every kind of light and falloff the kernels specialise on.
     fn lights(model: LightingModel) -> LightSet {

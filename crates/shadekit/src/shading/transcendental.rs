@@ -106,15 +106,9 @@ fn exp2_in_range(t: f64) -> f64 {
 /// `2^t`, rounded to f32; +∞ above the f32 range, 0 below it, NaN for NaN.
 #[inline(always)]
 pub fn exp2(t: f32) -> f32 {
-    let t64 = t as f64;
-    // Outside ±160 the f32 result is 0 or ∞ anyway; NaN falls through both compares.
-    let clamped = select(t64 < -160.0, -160.0, select(t64 > 160.0, 160.0, t64));
-    let r = exp2_in_range(clamped) as f32;
-    if t.is_nan() {
-        f32::NAN
-    } else {
-        r
-    }
+    // Outside ±160 the f32 result is 0 or ∞ anyway; a NaN stays NaN.
+    let clamped = t.clamp(-160.0, 160.0);
+    exp2_within_160(clamped)
 }
 
 /// [`exp2`] for `t` in [−160, 160] or NaN (the Fresnel term's `t`, which lies in [−12.6, 0]):
