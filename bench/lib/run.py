@@ -149,12 +149,10 @@ def check_dependencies(renderers):
 
 def shadekit_binary(no_build):
     env = os.environ.get("SHADEKIT")
-    if env:
-        if not Path(env).is_file():
-            raise HarnessError(f"SHADEKIT={env} does not exist")
-        return Path(env)
-    exe = ROOT / "target" / "release" / "shadekit"
-    if not no_build:
+    exe = Path(env) if env else ROOT / "target" / "release" / "shadekit"
+    if env and not exe.is_file():
+        raise HarnessError(f"SHADEKIT={env} does not exist")
+    if not env and not no_build:
         if shutil.which("cargo") is None:
             raise HarnessError("cargo not found: install Rust (rustup), or pass --no-build with a built target/release/shadekit")
         log("building shadekit: cargo build --release -p shadekit-cli")
@@ -163,7 +161,8 @@ def shadekit_binary(no_build):
             raise HarnessError("cargo build --release -p shadekit-cli failed")
     if not exe.is_file():
         raise HarnessError(f"{exe} is missing: build it (cargo build --release -p shadekit-cli) or drop --no-build")
-    # A private copy: a rebuild of target/ during the run must not change the binary under test.
+    # A private copy, which the run deletes when it ends: a rebuild of target/ (or of $SHADEKIT)
+    # during the run must not change the binary under test.
     copy = OUT / "bin" / f"shadekit-{os.getpid()}"
     copy.parent.mkdir(parents=True, exist_ok=True)
     shutil.copy2(exe, copy)
