@@ -10,9 +10,21 @@
 //! triangle masked off: for a triangle wider than 16 pixels its exact span per row (one integer
 //! division per edge), for a narrower one (most of a big mesh) the edge functions at each pixel.
 
+use super::clip::GUARD_BAND;
 use super::setup::RasterTriangle;
 use super::triangles::TriangleList;
 use super::SUBPIXEL_ONE;
+use crate::image::MAX_IMAGE_SIDE;
+
+/// The narrow path tests edge functions in f64, which is exact because their values at the
+/// image's pixels are integers below 2^53 in magnitude: a vertex lies within the guard band,
+/// so a coordinate difference is at most (GUARD_BAND + 1)·side subpixels (bounded here by
+/// (GUARD_BAND + 2)·side), and an edge value is a difference of two products of such.
+const EDGE_BOUND: i64 = {
+    let d = (GUARD_BAND as i64 + 2) * MAX_IMAGE_SIDE as i64 * SUBPIXEL_ONE;
+    2 * d * d
+};
+const _: () = assert!(EDGE_BOUND < 1 << 53);
 
 /// Marks a pixel no triangle covers.
 pub const NO_TRIANGLE: u32 = u32::MAX;
@@ -202,14 +214,17 @@ crate::shading::lanes::simd_dispatch! {
                 ((py - rect[1]) as usize * stride, z_row)
             };
             if spans.x1 - spans.x0 < DEPTH_CHUNK as u32 {
+                let (step_x, bias) = (spans.step_x.map(|s| s as f64), spans.bias.map(|b| b as f64));
                 // Narrow (most triangles of a big mesh): no span ends by division; each row's
                 // one or two chunks test the edge functions pixel by pixel (the condition the
                 // spans solve for), in vector lanes.
                 let last = origin + (spans.x1 - spans.x0) as usize;
                 spans.for_each_row(|py, e| {
                     let (row, z_row) = row_depth(py, e);
-                    let edge = |k: usize, i: i64| e[k] + spans.step_x[k] * i >= spans.bias[k];
-                    let inside = |i: i64| edge(0, i) & edge(1, i) & edge(2, i);
+                    // In f64, exactly (every value an integer below 2^53, see EDGE_BOUND).
+                    let e = e.map(|e| e as f64);
+                    let edge = |k: usize, i: f64| e[k] + step_x[k] * i >= bias[k];
+                    let inside = |i: f64| edge(0, i) & edge(1, i) & edge(2, i);
                     let columns = RowRun { row, first: origin, last, origin, z_row, dz, position };
                     depth_test_columns(depth, visible, &columns, inside);
                 });
@@ -238,23 +253,35 @@ struct RowRun {
 }
 
 /// The depth test of the columns of `r` that `covered` accepts (given their offset from the
-/// box's origin), in whole chunks of the row with the other pixels masked off: branch-free
-/// over fixed-size arrays, so each chunk is a few vector instructions.
+/// box's origin, as an f64: a small integer, exact), in whole chunks of the row with the other
+/// pixels masked off: branch-free over fixed-size arrays, so each chunk is a few vector
+/// instructions. Offsets are i32 and converted from there, because without AVX-512 there is no
+/// vector conversion from i64.
 #[inline(always)]
-fn depth_test_columns(depth: &mut [f32], visible: &mut [u32], r: &RowRun, covered: impl Fn(i64) -> bool) {
+fn depth_test_columns(depth: &mut [f32], visible: &mut [u32], r: &RowRun, covered: impl Fn(f64) -> bool) {
+    // Tile columns are below 2^16, so these fit an i32.
+    let (first, last) = ((r.first - r.origin) as i32, (r.last - r.origin) as i32);
     for c in (r.first / DEPTH_CHUNK * DEPTH_CHUNK..=r.last).step_by(DEPTH_CHUNK) {
         let at = r.row + c..r.row + c + DEPTH_CHUNK;
         let d: &mut [f32; DEPTH_CHUNK] = (&mut depth[at.clone()]).try_into().expect("a whole chunk");
         let v: &mut [u32; DEPTH_CHUNK] = (&mut visible[at]).try_into().expect("a whole chunk");
+        let (old_d, old_v) = (*d, *v);
+        let (mut new_d, mut new_v) = (old_d, old_v);
+        // The offset of the chunk's first pixel from the box's origin (negative before it).
+        let base = c as i32 - r.origin as i32;
         for j in 0..DEPTH_CHUNK {
-            let column = c + j;
-            // The pixel's offset from the box's origin (negative before it).
-            let i = column as i64 - r.origin as i64;
+            let i = base + j as i32;
             let z = (r.z_row + r.dz * i as f64) as f32;
-            let pass = (column >= r.first) & (column <= r.last) & covered(i) & (z <= d[j]);
-            d[j] = if pass { z } else { d[j] };
-            v[j] = if pass { r.position } else { v[j] };
+            let pass = (i >= first) & (i <= last) & covered(i as f64) & (z <= old_d[j]);
+            new_d[j] = if pass { z } else { old_d[j] };
+            new_v[j] = if pass { r.position } else { old_v[j] };
         }
+        // Stored whole through an opaque pointer: a blend of the loaded values stored back to
+        // the same place is otherwise compiled to a masked store, which costs more than the
+        // whole depth test on AMD's Zen (3× slower on `overdraw`).
+        let (d, v) = std::hint::black_box((d, v));
+        *d = new_d;
+        *v = new_v;
     }
 }
 
@@ -306,6 +333,39 @@ mod tests {
             });
         }
         (depth, visible)
+    }
+
+    /// The narrow path's edge tests in f64 are exact where the edge values are largest: on the
+    /// biggest image, triangles reaching the guard band, seen through rectangles narrower than
+    /// a chunk at the image's corners and middle.
+    #[test]
+    fn the_narrow_edge_tests_are_exact_at_the_guard_band_of_the_largest_image() {
+        let side = MAX_IMAGE_SIDE;
+        let vp = Viewport { width: side, height: side };
+        let d = DrawSetup { viewport: &vp, cull: Cull::None, mirrored: false, draw: 0 };
+        let mut rng = Rng(0xB16);
+        let mut triangles = Vec::new();
+        for n in 0..300 {
+            let mut v = || Vec4::new(rng.range(-7.99, 7.99), rng.range(-7.99, 7.99), rng.range(-1.0, 1.0), 1.0);
+            setup_triangle([v(), v(), v()], &d, n as u32, &mut triangles);
+        }
+        let list: Vec<u32> = (0..triangles.len() as u32).collect();
+        let mut vis = TileVisibility::default();
+        let mut covered = 0;
+        let (last, mid) = (side - 1, side / 2);
+        for rect in [
+            [0, 0, 5, 63],
+            [last - 12, last - 40, last, last],
+            [mid, mid - 30, mid + 14, mid + 30],
+            [7, last - 3, 7, last],
+        ] {
+            vis.rasterize_into(triangles.as_slice(), &list, rect);
+            let (_, visible) = reference(&triangles, rect);
+            let got_visible: Vec<u32> = vis.rows().flatten().copied().collect();
+            assert_eq!(got_visible, visible, "visible triangles over {rect:?}");
+            covered += visible.iter().filter(|&&t| t != NO_TRIANGLE).count();
+        }
+        assert!(covered > 500, "the triangles should cover much of the rectangles ({covered} pixels)");
     }
 
     #[test]
