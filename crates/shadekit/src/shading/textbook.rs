@@ -60,10 +60,13 @@ fn add_direct<const N: usize>(b: &mut Lanes<N>, t: &Incident<N>) {
         let (nl, radiance) = (t.nl[i], t.radiance.get(i));
         let diffuse = b.kd[i] * b.base_color.get(i) * radiance * nl;
         let lobe = b.ks[i] * b.specular_color.get(i) * radiance * power;
-        let specular = if b.has_specular[i] { lobe } else { Vec3::ZERO };
-        let (dd, ds) = (b.diffuse.get(i), b.specular.get(i));
-        b.diffuse.set(i, if t.lit[i] { dd + diffuse } else { dd });
-        b.specular.set(i, if t.lit[i] { ds + specular } else { ds });
+        let specular = if b.has_specular[i] & t.lit[i] { lobe } else { Vec3::ZERO };
+        let diffuse = if t.lit[i] { diffuse } else { Vec3::ZERO };
+        // An unlit lane adds +0, which keeps its sums' bits: they start at +0, and a
+        // round-to-nearest sum of which one operand is not −0 is never −0. (Storing back a
+        // choice between the old and the new sum is compiled to masked stores, slow on Zen.)
+        b.diffuse.set(i, b.diffuse.get(i) + diffuse);
+        b.specular.set(i, b.specular.get(i) + specular);
     }
 }
 

@@ -54,9 +54,10 @@ fn direct_diffuse<const N: usize>(b: &mut Lanes<N>, t: &mut DirectTerms<N>, i: u
     t.irradiance.set(i, irradiance);
     t.on[i] = on;
     let brdf_lambert = b.base_color.get(i) * RECIPROCAL_PI;
-    // `on` masks a light that does not reach this lane (outside a spot's cone).
-    let dd = b.diffuse.get(i);
-    b.diffuse.set(i, if on { dd + irradiance * brdf_lambert } else { dd });
+    // `on` masks a light that does not reach this lane (outside a spot's cone); such a lane
+    // adds +0, see [`shade_lanes`].
+    let share = if on { irradiance * brdf_lambert } else { Vec3::ZERO };
+    b.diffuse.set(i, b.diffuse.get(i) + share);
 }
 
 /// Lanes [`add_specular`] skips at a time when none of them gets a lobe (those whose powers
@@ -100,14 +101,18 @@ fn add_specular<const N: usize>(b: &mut Lanes<N>, t: &DirectTerms<N>) {
             let g = 0.25;
             let d = RECIPROCAL_PI * (shininess * 0.5 + 1.0) * powers[i - start];
             let lobe = t.irradiance.get(i) * (fresnel(b.specular_color.get(i), t.vh[i]) * (g * d));
-            let specular = if b.has_specular[i] { lobe } else { Vec3::ZERO };
-            let ds = b.specular.get(i);
-            b.specular.set(i, if t.on[i] { ds + specular } else { ds });
+            let specular = if b.has_specular[i] & t.on[i] { lobe } else { Vec3::ZERO };
+            b.specular.set(i, b.specular.get(i) + specular);
         }
     }
 }
 
 /// The kernel: lights outside (in three.js's order: point, spot, directional), lanes inside.
+///
+/// A light that adds nothing to a lane adds +0 to its sums, which keeps their bits: they start
+/// at +0, and a round-to-nearest sum of which one operand is not −0 is never −0. (Storing back
+/// a choice between the old and the new sum instead is compiled to masked stores, which are
+/// slow on AMD's Zen.)
 #[inline(always)]
 pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>) {
     b.diffuse = Soa3::ZERO;
