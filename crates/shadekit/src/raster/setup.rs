@@ -360,17 +360,40 @@ fn centre_count([x0, y0, x1, y1]: [i64; 4]) -> i64 {
     (x1 - x0 + 1) * (y1 - y0 + 1)
 }
 
+/// The centres of a box `w` pixels wide (index `w`, 1 to 4) holding at most
+/// [`SMALL_BOX_CENTRES`], in row order, as (column, row) offsets from its first: the first
+/// `count` are the box's.
+const SMALL_BOX_OFFSETS: [[(i64, i64); 4]; 5] = [
+    [(0, 0); 4],
+    [(0, 0), (0, 1), (0, 2), (0, 3)],
+    [(0, 0), (1, 0), (0, 1), (1, 1)],
+    [(0, 0), (1, 0), (2, 0), (0, 1)],
+    [(0, 0), (1, 0), (2, 0), (3, 0)],
+];
+const _: () = assert!(SMALL_BOX_CENTRES == 4);
+
 impl RasterTriangle {
-    /// Whether the triangle covers the centre of a pixel of `bounds` (inclusive): all three
-    /// edge functions there at least their fill-rule bias, the tile rasterizer's test.
+    /// Whether the triangle covers the centre of a pixel of `bounds` (inclusive, at most
+    /// [`SMALL_BOX_CENTRES`] centres): all three edge functions there at least their fill-rule
+    /// bias, the tile rasterizer's test. Branch-free over the four candidates, the edge
+    /// functions stepped from the first centre (exact: they are affine in whole numbers).
     fn covers_a_centre(&self, [x0, y0, x1, y1]: [i64; 4]) -> bool {
-        let bias = [self.edge_bias(0), self.edge_bias(1), self.edge_bias(2)];
-        (y0..=y1).any(|py| {
-            (x0..=x1).any(|px| {
-                let (cx, cy) = (px * SUBPIXEL_ONE + SUBPIXEL_ONE / 2, py * SUBPIXEL_ONE + SUBPIXEL_ONE / 2);
-                (0..3).all(|k| self.edge(k, cx, cy) >= bias[k])
-            })
-        })
+        let (width, count) = (x1 - x0 + 1, centre_count([x0, y0, x1, y1]));
+        debug_assert!((1..=SMALL_BOX_CENTRES).contains(&count));
+        let (cx, cy) = (x0 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2, y0 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2);
+        let edges: [(i64, i64, i64, i64); 3] = std::array::from_fn(|k| {
+            let (a, b) = ((k + 1) % 3, (k + 2) % 3);
+            // ∂E/∂x = −(b.y − a.y)·256, ∂E/∂y = (b.x − a.x)·256 per pixel.
+            let step_x = -((self.y[b] - self.y[a]) as i64) * SUBPIXEL_ONE;
+            let step_y = (self.x[b] - self.x[a]) as i64 * SUBPIXEL_ONE;
+            (self.edge(k, cx, cy), step_x, step_y, self.edge_bias(k))
+        });
+        let mut covered = false;
+        for (m, &(i, j)) in SMALL_BOX_OFFSETS[width as usize].iter().enumerate() {
+            let inside = edges.iter().fold(true, |all, &(e, sx, sy, bias)| all & (e + i * sx + j * sy >= bias));
+            covered |= inside & ((m as i64) < count);
+        }
+        covered
     }
 }
 
@@ -444,6 +467,47 @@ mod tests {
         assert_eq!(out.len(), 1);
         assert_eq!(out[0].triangle(), 1);
         assert_eq!(out[0].bounds(), [1, 1, 1, 1]);
+    }
+
+    /// The branch-free small-box test is the definition, centre by centre, for every box shape
+    /// of up to four centres.
+    #[test]
+    fn small_boxes_are_tested_centre_by_centre() {
+        let mut rng = crate::test_rng::Rng(0xC0FFEE);
+        let (mut kept, mut dropped) = (0, 0);
+        for _ in 0..20_000 {
+            // Vertices within a few pixels of (8, 8), in subpixels, either winding.
+            let mut v = || (8.0 * 256.0 + (rng.next() - 0.5) * 4.0 * 256.0) as i32;
+            let (x, y) = ([v(), v(), v()], [v(), v(), v()]);
+            let bounds = centre_bounds(x, y);
+            let count = centre_count(bounds);
+            if bounds[0] > bounds[2] || bounds[1] > bounds[3] || count > SMALL_BOX_CENTRES {
+                continue;
+            }
+            let t = RasterTriangle {
+                x,
+                y,
+                z: [0.0; 3],
+                inv_w: [1.0; 3],
+                clipped_bary: None,
+                draw: 0,
+                triangle_and_flags: 0,
+            };
+            let [x0, y0, x1, y1] = bounds;
+            let definition = (y0..=y1).any(|py| {
+                (x0..=x1).any(|px| {
+                    let (cx, cy) = (px * SUBPIXEL_ONE + SUBPIXEL_ONE / 2, py * SUBPIXEL_ONE + SUBPIXEL_ONE / 2);
+                    (0..3).all(|k| t.edge(k, cx, cy) >= t.edge_bias(k))
+                })
+            });
+            assert_eq!(t.covers_a_centre(bounds), definition, "{x:?} {y:?} over {bounds:?}");
+            if definition {
+                kept += 1;
+            } else {
+                dropped += 1;
+            }
+        }
+        assert!(kept > 1000 && dropped > 1000, "both outcomes are tested ({kept} kept, {dropped} dropped)");
     }
 
     #[test]
