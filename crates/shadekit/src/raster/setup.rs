@@ -73,6 +73,13 @@ impl RasterTriangle {
 
     /// Twice the signed area in fixed-point units squared; always > 0.
     #[inline]
+    /// A front-facing, unclipped triangle of draw 0 at these subpixel corners (for tests that
+    /// need exact coordinates).
+    #[cfg(test)]
+    pub fn at_corners(x: [i32; 3], y: [i32; 3]) -> RasterTriangle {
+        RasterTriangle { x, y, z: [0.0; 3], inv_w: [1.0; 3], clipped_bary: None, draw: 0, triangle_and_flags: 0 }
+    }
+
     pub fn area(&self) -> i64 {
         twice_area([self.x[0], self.y[0]], [self.x[1], self.y[1]], [self.x[2], self.y[2]])
     }
@@ -484,15 +491,7 @@ mod tests {
             if bounds[0] > bounds[2] || bounds[1] > bounds[3] || count > SMALL_BOX_CENTRES {
                 continue;
             }
-            let t = RasterTriangle {
-                x,
-                y,
-                z: [0.0; 3],
-                inv_w: [1.0; 3],
-                clipped_bary: None,
-                draw: 0,
-                triangle_and_flags: 0,
-            };
+            let t = RasterTriangle::at_corners(x, y);
             let [x0, y0, x1, y1] = bounds;
             let definition = (y0..=y1).any(|py| {
                 (x0..=x1).any(|px| {

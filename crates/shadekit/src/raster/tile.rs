@@ -26,6 +26,15 @@ const EDGE_BOUND: i64 = {
 };
 const _: () = assert!(EDGE_BOUND < 1 << 53);
 
+/// A triangle whose vertices lie within this many subpixels of each other, across and down
+/// (8 pixels), has its edge tests in f32, exactly: at a pixel centre of its box each edge value
+/// is an integer of magnitude at most 2·SMALL_EXTENT² = 2²³, its step per column at most
+/// SMALL_EXTENT·256 = 2¹⁹, and the box is at most 9 pixels wide, so every value the test
+/// compares for a pixel of the box is an integer below 2²⁴ (the lanes outside the box are masked
+/// off whatever they compute).
+const SMALL_EXTENT: i64 = 8 * SUBPIXEL_ONE;
+const _: () = assert!(2 * SMALL_EXTENT * SMALL_EXTENT < 1 << 24 && SMALL_EXTENT * SUBPIXEL_ONE * 9 < 1 << 24);
+
 /// Marks a pixel no triangle covers.
 pub const NO_TRIANGLE: u32 = u32::MAX;
 
@@ -213,18 +222,31 @@ crate::shading::lanes::simd_dispatch! {
                 let z_row = e[0] as f64 * z[0] + e[1] as f64 * z[1] + e[2] as f64 * z[2];
                 ((py - rect[1]) as usize * stride, z_row)
             };
-            if spans.x1 - spans.x0 < DEPTH_CHUNK as u32 {
-                let (step_x, bias) = (spans.step_x.map(|s| s as f64), spans.bias.map(|b| b as f64));
-                // Narrow (most triangles of a big mesh): no span ends by division; each row's
-                // one or two chunks test the edge functions pixel by pixel (the condition the
-                // spans solve for), in vector lanes.
-                let last = origin + (spans.x1 - spans.x0) as usize;
+            // Narrow (most triangles of a big mesh): no span ends by division; each row's one or
+            // two chunks test the edge functions pixel by pixel (the condition the spans solve
+            // for), in vector lanes: in f32 for a small triangle, else in f64, exactly either way
+            // (see SMALL_EXTENT and EDGE_BOUND).
+            let last = origin + (spans.x1 - spans.x0) as usize;
+            let extent = |v: [i32; 3]| v[0].max(v[1]).max(v[2]) as i64 - v[0].min(v[1]).min(v[2]) as i64;
+            if extent(t.x) <= SMALL_EXTENT && extent(t.y) <= SMALL_EXTENT {
+                let (step_x, bias) = (spans.step_x.map(|s| s as f32), spans.bias.map(|b| b as f32));
                 spans.for_each_row(|py, e| {
                     let (row, z_row) = row_depth(py, e);
-                    // In f64, exactly (every value an integer below 2^53, see EDGE_BOUND).
+                    let e = e.map(|e| e as f32);
+                    let edge = |k: usize, i: f32| e[k] + step_x[k] * i >= bias[k];
+                    let inside = |i: i32| edge(0, i as f32) & edge(1, i as f32) & edge(2, i as f32);
+                    let columns = RowRun { row, first: origin, last, origin, z_row, dz, position };
+                    depth_test_columns(depth, visible, &columns, inside);
+                });
+                continue;
+            }
+            if spans.x1 - spans.x0 < DEPTH_CHUNK as u32 {
+                let (step_x, bias) = (spans.step_x.map(|s| s as f64), spans.bias.map(|b| b as f64));
+                spans.for_each_row(|py, e| {
+                    let (row, z_row) = row_depth(py, e);
                     let e = e.map(|e| e as f64);
                     let edge = |k: usize, i: f64| e[k] + step_x[k] * i >= bias[k];
-                    let inside = |i: f64| edge(0, i) & edge(1, i) & edge(2, i);
+                    let inside = |i: i32| edge(0, i as f64) & edge(1, i as f64) & edge(2, i as f64);
                     let columns = RowRun { row, first: origin, last, origin, z_row, dz, position };
                     depth_test_columns(depth, visible, &columns, inside);
                 });
@@ -253,12 +275,12 @@ struct RowRun {
 }
 
 /// The depth test of the columns of `r` that `covered` accepts (given their offset from the
-/// box's origin, as an f64: a small integer, exact), in whole chunks of the row with the other
+/// box's origin), in whole chunks of the row with the other
 /// pixels masked off: branch-free over fixed-size arrays, so each chunk is a few vector
 /// instructions. Offsets are i32 and converted from there, because without AVX-512 there is no
 /// vector conversion from i64.
 #[inline(always)]
-fn depth_test_columns(depth: &mut [f32], visible: &mut [u32], r: &RowRun, covered: impl Fn(f64) -> bool) {
+fn depth_test_columns(depth: &mut [f32], visible: &mut [u32], r: &RowRun, covered: impl Fn(i32) -> bool) {
     // Tile columns are below 2^16, so these fit an i32.
     let (first, last) = ((r.first - r.origin) as i32, (r.last - r.origin) as i32);
     for c in (r.first / DEPTH_CHUNK * DEPTH_CHUNK..=r.last).step_by(DEPTH_CHUNK) {
@@ -272,7 +294,7 @@ fn depth_test_columns(depth: &mut [f32], visible: &mut [u32], r: &RowRun, covere
         for j in 0..DEPTH_CHUNK {
             let i = base + j as i32;
             let z = (r.z_row + r.dz * i as f64) as f32;
-            let pass = (i >= first) & (i <= last) & covered(i as f64) & (z <= old_d[j]);
+            let pass = (i >= first) & (i <= last) & covered(i) & (z <= old_d[j]);
             new_d[j] = if pass { z } else { old_d[j] };
             new_v[j] = if pass { r.position } else { old_v[j] };
         }
@@ -366,6 +388,36 @@ mod tests {
             covered += visible.iter().filter(|&&t| t != NO_TRIANGLE).count();
         }
         assert!(covered > 500, "the triangles should cover much of the rectangles ({covered} pixels)");
+    }
+
+    /// The f32 edge tests of small triangles are exact: for triangles spanning up to
+    /// SMALL_EXTENT (many exactly that), every edge value the test computes at a pixel centre of
+    /// the box, stepped along the row from the box's first column as the test steps it, is the
+    /// i64 value.
+    #[test]
+    fn small_triangles_edge_values_are_exact_in_f32() {
+        let mut rng = Rng(0x5A11);
+        for n in 0..5000 {
+            // At least a pixel across and down, so that the box holds a centre (set-up keeps no other).
+            let extent = if n % 2 == 0 { SMALL_EXTENT as f32 } else { rng.range(256.0, SMALL_EXTENT as f32) };
+            let (ox, oy) = (rng.range(0.0, 4096.0) as i32, rng.range(0.0, 4096.0) as i32);
+            let mut c = |o: i32, pin: bool| if pin { o } else { o + rng.range(0.0, extent) as i32 };
+            // One vertex at each end of the extent, across and down, the third anywhere.
+            let x = [c(ox, true), ox + extent as i32, c(ox, false)];
+            let y = [c(oy, false), c(oy, true), oy + extent as i32];
+            let t = RasterTriangle::at_corners(x, y);
+            let Some(spans) = Spans::new(&t, [0, 0, 1 << 14, 1 << 14]) else { continue };
+            spans.for_each_row(|_, e| {
+                for i in 0..=(spans.x1 - spans.x0) as i64 {
+                    for (k, (&e, &step)) in e.iter().zip(&spans.step_x).enumerate() {
+                        let exact = e + step * i;
+                        let f32_value = e as f32 + step as f32 * i as f32;
+                        assert_eq!(f32_value as i64, exact, "edge {k} of {x:?} {y:?}, column {i}");
+                        assert!(exact.abs() < 1 << 24);
+                    }
+                }
+            });
+        }
     }
 
     #[test]
