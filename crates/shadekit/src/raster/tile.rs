@@ -8,7 +8,9 @@
 //!
 //! The depth test takes a row 16 pixels at a time, in vector lanes, with the pixels outside the
 //! triangle masked off: for a triangle wider than 16 pixels its exact span per row (one integer
-//! division per edge), for a narrower one (most of a big mesh) the edge functions at each pixel.
+//! division per edge), for a narrower one (most of a big mesh) the edge functions at each pixel,
+//! in f32 for a triangle of a few pixels and in f64 otherwise (exact either way: see
+//! `SMALL_EXTENT` and `EDGE_BOUND`).
 
 use super::clip::GUARD_BAND;
 use super::setup::RasterTriangle;
@@ -275,10 +277,9 @@ struct RowRun {
 }
 
 /// The depth test of the columns of `r` that `covered` accepts (given their offset from the
-/// box's origin), in whole chunks of the row with the other
-/// pixels masked off: branch-free over fixed-size arrays, so each chunk is a few vector
-/// instructions. Offsets are i32 and converted from there, because without AVX-512 there is no
-/// vector conversion from i64.
+/// box's origin), in whole chunks of the row with the other pixels masked off: branch-free over
+/// fixed-size arrays, so each chunk is a few vector instructions. Offsets are i32 and converted
+/// from there, because without AVX-512 there is no vector conversion from i64.
 #[inline(always)]
 fn depth_test_columns(depth: &mut [f32], visible: &mut [u32], r: &RowRun, covered: impl Fn(i32) -> bool) {
     // Tile columns are below 2^16, so these fit an i32.
