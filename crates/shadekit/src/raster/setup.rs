@@ -71,8 +71,6 @@ impl RasterTriangle {
         self.triangle_and_flags & BACK_FACING != 0
     }
 
-    /// Twice the signed area in fixed-point units squared; always > 0.
-    #[inline]
     /// A front-facing, unclipped triangle of draw 0 at these subpixel corners (for tests that
     /// need exact coordinates).
     #[cfg(test)]
@@ -80,6 +78,8 @@ impl RasterTriangle {
         RasterTriangle { x, y, z: [0.0; 3], inv_w: [1.0; 3], clipped_bary: None, draw: 0, triangle_and_flags: 0 }
     }
 
+    /// Twice the signed area in fixed-point units squared; always > 0.
+    #[inline]
     pub fn area(&self) -> i64 {
         twice_area([self.x[0], self.y[0]], [self.x[1], self.y[1]], [self.x[2], self.y[2]])
     }
