@@ -112,6 +112,14 @@ impl RasterTriangle {
         (bx - ax) * (py - ay) - (by - ay) * (px - ax)
     }
 
+    /// How edge function `k` changes from one pixel centre to the next, `(across, down)`:
+    /// ∂E/∂x = −(b.y − a.y)·256 and ∂E/∂y = (b.x − a.x)·256 for edge a→b.
+    #[inline]
+    pub fn edge_step(&self, k: usize) -> (i64, i64) {
+        let (a, b) = ((k + 1) % 3, (k + 2) % 3);
+        (-((self.y[b] - self.y[a]) as i64) * SUBPIXEL_ONE, (self.x[b] - self.x[a]) as i64 * SUBPIXEL_ONE)
+    }
+
     /// 0 when edge `k` is a top or left edge (points on it are inside), else 1.
     #[inline]
     pub fn edge_bias(&self, k: usize) -> i64 {
@@ -389,10 +397,7 @@ impl RasterTriangle {
         debug_assert!((1..=SMALL_BOX_CENTRES).contains(&count));
         let (cx, cy) = (x0 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2, y0 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2);
         let edges: [(i64, i64, i64, i64); 3] = std::array::from_fn(|k| {
-            let (a, b) = ((k + 1) % 3, (k + 2) % 3);
-            // ∂E/∂x = −(b.y − a.y)·256, ∂E/∂y = (b.x − a.x)·256 per pixel.
-            let step_x = -((self.y[b] - self.y[a]) as i64) * SUBPIXEL_ONE;
-            let step_y = (self.x[b] - self.x[a]) as i64 * SUBPIXEL_ONE;
+            let (step_x, step_y) = self.edge_step(k);
             (self.edge(k, cx, cy), step_x, step_y, self.edge_bias(k))
         });
         let mut covered = false;

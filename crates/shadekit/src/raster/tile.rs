@@ -69,12 +69,7 @@ impl Spans {
         }
         let cx = x0 as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
         let cy = y0 as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
-        // ∂E/∂x = −(b.y − a.y)·256, ∂E/∂y = (b.x − a.x)·256 for edge a→b.
-        let step = |k: usize| {
-            let (a, b) = ((k + 1) % 3, (k + 2) % 3);
-            (-((t.y[b] - t.y[a]) as i64) * SUBPIXEL_ONE, (t.x[b] - t.x[a]) as i64 * SUBPIXEL_ONE)
-        };
-        let steps = [step(0), step(1), step(2)];
+        let steps = [t.edge_step(0), t.edge_step(1), t.edge_step(2)];
         Some(Spans {
             x0,
             y0,
@@ -229,29 +224,27 @@ crate::shading::lanes::simd_dispatch! {
             // for), in vector lanes: in f32 for a small triangle, else in f64, exactly either way
             // (see SMALL_EXTENT and EDGE_BOUND).
             let last = origin + (spans.x1 - spans.x0) as usize;
+            // The narrow path with the edge tests in float type `$f`.
+            macro_rules! narrow_rows {
+                ($f:ty) => {{
+                    let (step_x, bias) = (spans.step_x.map(|s| s as $f), spans.bias.map(|b| b as $f));
+                    spans.for_each_row(|py, e| {
+                        let (row, z_row) = row_depth(py, e);
+                        let e = e.map(|e| e as $f);
+                        let edge = |k: usize, i: $f| e[k] + step_x[k] * i >= bias[k];
+                        let inside = |i: i32| edge(0, i as $f) & edge(1, i as $f) & edge(2, i as $f);
+                        let columns = RowRun { row, first: origin, last, origin, z_row, dz, position };
+                        depth_test_columns(depth, visible, &columns, inside);
+                    });
+                }};
+            }
             let extent = |v: [i32; 3]| v[0].max(v[1]).max(v[2]) as i64 - v[0].min(v[1]).min(v[2]) as i64;
             if extent(t.x) <= SMALL_EXTENT && extent(t.y) <= SMALL_EXTENT {
-                let (step_x, bias) = (spans.step_x.map(|s| s as f32), spans.bias.map(|b| b as f32));
-                spans.for_each_row(|py, e| {
-                    let (row, z_row) = row_depth(py, e);
-                    let e = e.map(|e| e as f32);
-                    let edge = |k: usize, i: f32| e[k] + step_x[k] * i >= bias[k];
-                    let inside = |i: i32| edge(0, i as f32) & edge(1, i as f32) & edge(2, i as f32);
-                    let columns = RowRun { row, first: origin, last, origin, z_row, dz, position };
-                    depth_test_columns(depth, visible, &columns, inside);
-                });
+                narrow_rows!(f32);
                 continue;
             }
             if spans.x1 - spans.x0 < DEPTH_CHUNK as u32 {
-                let (step_x, bias) = (spans.step_x.map(|s| s as f64), spans.bias.map(|b| b as f64));
-                spans.for_each_row(|py, e| {
-                    let (row, z_row) = row_depth(py, e);
-                    let e = e.map(|e| e as f64);
-                    let edge = |k: usize, i: f64| e[k] + step_x[k] * i >= bias[k];
-                    let inside = |i: i32| edge(0, i as f64) & edge(1, i as f64) & edge(2, i as f64);
-                    let columns = RowRun { row, first: origin, last, origin, z_row, dz, position };
-                    depth_test_columns(depth, visible, &columns, inside);
-                });
+                narrow_rows!(f64);
                 continue;
             }
             spans.for_each(|py, lo, hi, e| {
