@@ -47,20 +47,22 @@ pub fn quantize_u8(c: f32) -> u8 {
 /// channel: for every byte b the table holds the smallest f32 whose encoded, quantised value
 /// is ≥ b, found once by bisection over f32 bit patterns with the very same functions. The
 /// lookup then returns exactly what the direct computation returns, because the encode is
-/// monotonic; the tests check this exhaustively around every threshold, where a last-bit
-/// wiggle of `powf` could otherwise matter.
+/// monotonic; a test checks it on every f32 from 0 to 1.
 pub struct SrgbBytes {
     /// `thresholds[b]`: the smallest value of byte b + 1; `thresholds[255] = ∞` (what the
     /// buckets are made of; kept for the tests).
     #[cfg(test)]
     thresholds: [f32; 256],
-    /// Per bucket of 2¹⁶ f32 bit patterns below 1.0: the byte at its start, and in the high
-    /// half the bits of that byte's threshold (`thresholds[start]`), so that a lookup is one
-    /// load (in SIMD lanes, one 64-bit gather instead of two dependent 32-bit ones). A bucket
-    /// spans 1/128 of an octave, where the encoded value moves by less than one byte (at most
-    /// 0.88 of one, just below 1.0), so it holds at most one threshold and a lookup is one
-    /// compare.
-    buckets: Box<[u64; BUCKETS]>,
+    /// Per bucket of 2¹⁶ f32 bit patterns below 1.0: `start·2¹⁶ + (2¹⁶ − offset)`, where
+    /// `start` is the byte at the bucket's start and `offset` where the bucket's threshold
+    /// (`thresholds[start]`) lies in it, counted in bit patterns from its start — 2¹⁶ when it
+    /// lies beyond. A bucket spans 1/128 of an octave, where the encoded value moves by less
+    /// than one byte (at most 0.88 of one, just below 1.0), so it holds at most one threshold;
+    /// and non-negative floats order as their bit patterns, so `c` in the bucket is at or above
+    /// the threshold exactly when its own offset (its low 16 bits) is at least `offset`, which
+    /// is when adding it to the entry carries into the byte: a lookup is one 32-bit load, an
+    /// add and a shift (in SIMD lanes, one 32-bit gather).
+    buckets: Box<[u32; BUCKETS]>,
 }
 
 /// f32 bit patterns per bucket of [`SrgbBytes::buckets`].
@@ -93,11 +95,14 @@ impl SrgbBytes {
             }
             *t = f32::from_bits(lo);
         }
-        let mut buckets = Box::new([0u64; BUCKETS]);
+        let mut buckets = Box::new([0u32; BUCKETS]);
         for (k, bucket) in buckets.iter_mut().enumerate() {
+            let first = (k as u32) << BUCKET_SHIFT;
             // At most 255: thresholds[255] = ∞ is never ≤ a bucket's start.
-            let start = thresholds.partition_point(|&t| t <= f32::from_bits((k as u32) << BUCKET_SHIFT));
-            *bucket = (thresholds[start].to_bits() as u64) << 32 | start as u64;
+            let start = thresholds.partition_point(|&t| t <= f32::from_bits(first));
+            // Above 0: a threshold at the bucket's first bit pattern is counted in `start`.
+            let offset = (thresholds[start].to_bits() - first).min(1 << BUCKET_SHIFT);
+            *bucket = ((start as u32) << BUCKET_SHIFT) + ((1 << BUCKET_SHIFT) - offset);
         }
         SrgbBytes {
             #[cfg(test)]
@@ -112,9 +117,11 @@ impl SrgbBytes {
     pub fn byte(&self, c: f32) -> u8 {
         // Negative values, NaN and values ≥ 1 land past the last bucket; the selects below
         // give them their bytes.
-        let bucket = self.buckets[((c.to_bits() >> BUCKET_SHIFT) as usize).min(BUCKETS - 1)];
-        let (start, threshold) = (bucket as u32, f32::from_bits((bucket >> 32) as u32));
-        let b = (start + (threshold <= c) as u32) as u8;
+        let bits = c.to_bits();
+        let entry = self.buckets[((bits >> BUCKET_SHIFT) as usize).min(BUCKETS - 1)];
+        // The start byte, plus one where the low bits reach the threshold's offset (the sum
+        // of the two parts below 2¹⁶ is below 2¹⁷, so it carries at most one).
+        let b = ((entry + (bits & ((1 << BUCKET_SHIFT) - 1))) >> BUCKET_SHIFT) as u8;
         // Zero, negative values and NaN encode to ≤ 0 (or are written black by the caller).
         let b = if c >= 1.0 { 255 } else { b };
         if c > 0.0 {
@@ -161,16 +168,21 @@ mod tests {
     }
 
     #[test]
-    fn the_srgb_byte_table_equals_the_direct_encode_around_every_threshold() {
+    fn the_srgb_byte_table_equals_the_direct_encode_on_every_f32_from_0_to_1() {
         let table = SrgbBytes::get();
         let direct = |c: f32| quantize_u8(linear_to_srgb(c));
-        for &t in &table.thresholds[..255] {
-            let bits = t.to_bits();
-            for b in bits.saturating_sub(4096)..=bits + 4096 {
+        // All 1.07·10⁹ of them (a few seconds, on two threads).
+        let check = |bits: std::ops::Range<u32>| {
+            for b in bits {
                 let c = f32::from_bits(b);
                 assert_eq!(table.byte(c), direct(c), "at {c:e} (bits {b:#x})");
             }
-        }
+        };
+        let (end, half) = (1f32.to_bits() + 1, (1f32.to_bits() + 1) / 2);
+        std::thread::scope(|s| {
+            s.spawn(|| check(0..half));
+            s.spawn(|| check(half..end));
+        });
         // And across the range, including out-of-range and negative values.
         let mut x = 0x9e37_79b9u32;
         for _ in 0..200_000 {
@@ -188,11 +200,21 @@ mod tests {
     fn each_bucket_of_the_byte_table_holds_at_most_one_threshold() {
         // What makes the one-compare lookup exact.
         let table = SrgbBytes::get();
-        for (k, &bucket) in table.buckets.iter().enumerate() {
-            let start = bucket as u32 as u8;
-            assert_eq!((bucket >> 32) as u32, table.thresholds[start as usize].to_bits(), "bucket {k}");
-            let end = f32::from_bits(((k as u32 + 1) << BUCKET_SHIFT) - 1);
-            let second = table.thresholds.get(start as usize + 1).copied().unwrap_or(f32::INFINITY);
+        for (k, &entry) in table.buckets.iter().enumerate() {
+            let first = (k as u32) << BUCKET_SHIFT;
+            let start = (entry >> BUCKET_SHIFT) as usize;
+            // Not counting the bucket's own threshold: the bytes of all values below it.
+            assert_eq!(start, table.thresholds.iter().filter(|&&t| t <= f32::from_bits(first)).count(), "bucket {k}");
+            // The threshold's offset in the bucket, or 2¹⁶ where it lies beyond.
+            let offset = (1 << BUCKET_SHIFT) - (entry & ((1 << BUCKET_SHIFT) - 1));
+            let threshold = table.thresholds[start].to_bits();
+            if threshold - first < 1 << BUCKET_SHIFT {
+                assert_eq!(offset, threshold - first, "bucket {k}");
+            } else {
+                assert_eq!(offset, 1 << BUCKET_SHIFT, "bucket {k}");
+            }
+            let end = f32::from_bits(first + (1 << BUCKET_SHIFT) - 1);
+            let second = table.thresholds.get(start + 1).copied().unwrap_or(f32::INFINITY);
             assert!(second > end, "bucket {k}");
         }
     }
