@@ -116,7 +116,9 @@ impl Prepared<'_> {
     /// position and normal of every pixel.
     fn vertex_stage(&self, draw: &Draw, keep_geometry: bool, verts: &mut DrawVertices) {
         let m = self.vertex_transform(draw);
-        let (positions, normals) = (&draw.mesh.positions, draw.mesh.normals.as_deref());
+        // A flat draw's pixels take the face's normal, never the vertices'.
+        let normals = draw.mesh.normals.as_deref().filter(|_| draw.mode != Mode::Flat);
+        let positions = &draw.mesh.positions;
         // A Gouraud draw's pixels read view positions and normals only for the AOVs and float
         // layers; its vertex lighting recomputes them where they are not stored.
         let store_view = keep_geometry || draw.mode != Mode::Gouraud;

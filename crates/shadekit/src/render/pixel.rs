@@ -310,19 +310,32 @@ simd_dispatch! {
         match (t.face_normal, t.material_color, t.orthographic) {
             (None, Some(color), false) => {
                 b.base_color.fill(lanes.clone(), color);
-                interpolate::<true>(t, at, lanes, b);
+                interpolate::<SMOOTH>(t, at, lanes, b);
             }
-            _ => interpolate::<false>(t, at, lanes, b),
+            (Some(face), Some(color), false) => {
+                b.base_color.fill(lanes.clone(), color);
+                b.normal.fill(lanes.clone(), face);
+                interpolate::<FLAT>(t, at, lanes, b);
+            }
+            _ => interpolate::<ANY>(t, at, lanes, b),
         }
     }
 }
 
-/// [`interpolate_lit`]'s loop; `SMOOTH_ONLY`: the triangle has smooth normals, no vertex colours
-/// (the base colour is filled in already) and a perspective camera. It writes through `b` at
-/// indices the assert bounds, which is what lets the compiler vectorise it (separate output
-/// slices would each need a run-time overlap check).
+/// The cases [`interpolate`] is specialised for, all with the material colour (filled in
+/// already) and a perspective camera: smooth normals, or the face normal (filled in too). Any
+/// other triangle goes through the general loop, [`ANY`].
+const SMOOTH: u8 = 0;
+const FLAT: u8 = 1;
+const ANY: u8 = 2;
+
+/// [`interpolate_lit`]'s loop for the triangles of case `CASE`. Each case skips what its
+/// triangles do not need and gives the others' bits: the general loop's choices are selects of
+/// values computed the same way. It writes through `b` at indices the assert bounds, which is
+/// what lets the compiler vectorise it (separate output slices would each need a run-time
+/// overlap check).
 #[inline(always)]
-fn interpolate<const SMOOTH_ONLY: bool>(
+fn interpolate<const CASE: u8>(
     run: &LitTriangle,
     at: &PixelCoords,
     lanes: std::ops::Range<usize>,
@@ -340,11 +353,15 @@ fn interpolate<const SMOOTH_ONLY: bool>(
         let (x, y) = (at.x[k], at.y[k]);
         let inv = 1.0 / run.divisor.at(x, y);
         let p = run.position.at(x, y) * inv;
-        // The divisor is positive, so the normal's direction needs no division.
-        let smooth = run.normal.at(x, y).normalize_or_zero() * run.sign;
         let v = (-p).normalize_or_zero();
         b.position.set(k, p);
-        if SMOOTH_ONLY {
+        if CASE == FLAT {
+            b.view.set(k, v);
+            continue;
+        }
+        // The divisor is positive, so the normal's direction needs no division.
+        let smooth = run.normal.at(x, y).normalize_or_zero() * run.sign;
+        if CASE == SMOOTH {
             b.normal.set(k, smooth);
             b.view.set(k, v);
         } else {
