@@ -14,7 +14,7 @@
 //! bits with each.
 
 use super::lights::{LightSet, SurfaceMaterial};
-use super::transcendental::{pow, pow_whole_lanes, whole_exponent};
+use super::transcendental::{pow, pow_whole_lanes, pow_whole_uniform, whole_exponent};
 use super::{textbook, threejs, Components, SurfacePoint};
 use crate::scene::{LightingModel, MaterialKind};
 use glam::Vec3;
@@ -158,10 +158,12 @@ pub(crate) fn shininess_powers<const N: usize>(b: &Lanes<N>, x: &[f32; N], lanes
     let mut whole = [0u32; POW_CHUNK];
     let mut base = [0.0f32; POW_CHUNK];
     let (mut all, mut any, mut widest) = (true, false, 0u32);
+    let (first, mut uniform) = (b.whole_shininess[start], true);
     for i in lanes.clone() {
         let n = b.whole_shininess[i];
         (whole[i - start], base[i - start]) = (n, x[i]);
         (all, any, widest) = (all & (n != 0), any | (n != 0), widest | n);
+        uniform &= n == first;
     }
     let general = |powers: &mut [f32; POW_CHUNK]| {
         for i in lanes.clone() {
@@ -171,6 +173,9 @@ pub(crate) fn shininess_powers<const N: usize>(b: &Lanes<N>, x: &[f32; N], lanes
     let mut powers = [0.0f32; POW_CHUNK];
     if !any {
         general(&mut powers);
+    } else if uniform {
+        // One whole exponent (one material, most often): no per-lane choices.
+        powers = pow_whole_uniform(base, first);
     } else {
         powers = pow_whole_lanes(base, whole, u32::BITS - widest.leading_zeros());
         if !all {

@@ -196,6 +196,26 @@ pub fn pow_whole_lanes<const K: usize>(x: [f32; K], n: [u32; K], bits: u32) -> [
     r.map(|r| r as f32)
 }
 
+/// [`pow_whole_lanes`] where every lane has the exponent `n`: the same products, with the
+/// choice of each bit made once for all lanes instead of a select per lane (three multiplies
+/// and no selects instead of six and six for `n` = 50, say).
+#[inline(always)]
+pub fn pow_whole_uniform<const K: usize>(x: [f32; K], n: u32) -> [f32; K] {
+    let mut base = x.map(|x| if x < 0.0 { f64::NAN } else { x.abs() as f64 });
+    let mut r = [1.0f64; K];
+    for bit in 0..u32::BITS - n.leading_zeros() {
+        if (n >> bit) & 1 != 0 {
+            for k in 0..K {
+                r[k] *= base[k];
+            }
+        }
+        for b in base.iter_mut() {
+            *b *= *b;
+        }
+    }
+    r.map(|r| r as f32)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -325,6 +345,20 @@ mod tests {
                 assert_eq!(got.to_bits(), pow_whole(x, e, more).to_bits(), "pow_whole({x}, {e}, {more})");
             }
             assert!(ulps(got, pow(x, e as f32)) <= 1, "pow_whole({x}, {e}) vs pow");
+        }
+    }
+
+    #[test]
+    fn pow_whole_of_lanes_with_one_exponent_is_pow_whole_of_each() {
+        let tiny = f32::from_bits(1);
+        let specials = [0.0, -0.0, 1.0, -0.5, f32::INFINITY, f32::NAN, tiny, 1e-30, 1e30, 0.999, 1.5, 7.0];
+        let mut xs = samples(16 * 400, 0.0, 1.0, 41).chain(specials.iter().copied().cycle().take(16 * 4));
+        for e in (1..=WHOLE_MAX).step_by(3).chain([1, 2, 30, 50, 1023]) {
+            let x: [f32; 16] = std::array::from_fn(|_| xs.next().unwrap_or(0.5));
+            let got = pow_whole_uniform(x, e);
+            for (k, &x) in x.iter().enumerate() {
+                assert_eq!(got[k].to_bits(), pow_whole(x, e, 10).to_bits(), "{x}^{e}");
+            }
         }
     }
 
