@@ -9,8 +9,8 @@
 //! The depth test takes a row 16 pixels at a time, in vector lanes, with the pixels outside the
 //! triangle masked off: for a triangle wider than 16 pixels its exact span per row (one integer
 //! division per edge), for a narrower one (most of a big mesh) the edge functions at each pixel,
-//! in f32 for a triangle of a few pixels and in f64 otherwise (exact either way: see
-//! `SMALL_EXTENT` and `EDGE_BOUND`).
+//! in f32 for a triangle of a few pixels, in i32 for one of up to 64 pixels and in f64 otherwise
+//! (exact in each case: see `SMALL_EXTENT`, `MEDIUM_EXTENT` and `EDGE_BOUND`).
 
 use super::clip::GUARD_BAND;
 use super::setup::RasterTriangle;
@@ -36,6 +36,19 @@ const _: () = assert!(EDGE_BOUND < 1 << 53);
 /// off whatever they compute).
 const SMALL_EXTENT: i64 = 8 * SUBPIXEL_ONE;
 const _: () = assert!(2 * SMALL_EXTENT * SMALL_EXTENT < 1 << 24 && SMALL_EXTENT * SUBPIXEL_ONE * 9 < 1 << 24);
+
+/// A narrow triangle whose vertices lie within this many subpixels of each other, across and
+/// down (64 pixels), has its edge tests in i32, exactly: the test evaluates each edge function
+/// `(b.x − a.x)(y − a.y) − (b.y − a.y)(x − a.x)` at pixel centres of its box's rows, at most a
+/// chunk's width to either side of the box, as the value at the row's first column (magnitude at
+/// most 2·M·(M + (DEPTH_CHUNK + 1)·256) for M = MEDIUM_EXTENT) plus the step per column (at most
+/// M·256) times the column's offset (at most M/256 + DEPTH_CHUNK + 1): all within an i32.
+const MEDIUM_EXTENT: i64 = 64 * SUBPIXEL_ONE;
+const _: () = {
+    let m = MEDIUM_EXTENT;
+    let reach = m + (DEPTH_CHUNK as i64 + 1) * SUBPIXEL_ONE;
+    assert!(2 * m * reach + m * reach < i32::MAX as i64);
+};
 
 /// Marks a pixel no triangle covers.
 pub const NO_TRIANGLE: u32 = u32::MAX;
@@ -221,8 +234,8 @@ crate::shading::lanes::simd_dispatch! {
             };
             // Narrow (most triangles of a big mesh): no span ends by division; each row's one or
             // two chunks test the edge functions pixel by pixel (the condition the spans solve
-            // for), in vector lanes: in f32 for a small triangle, else in f64, exactly either way
-            // (see SMALL_EXTENT and EDGE_BOUND).
+            // for), in vector lanes: in f32 for a small triangle, in i32 for a medium one, else
+            // in f64, exactly in each case (see SMALL_EXTENT, MEDIUM_EXTENT and EDGE_BOUND).
             let last = origin + (spans.x1 - spans.x0) as usize;
             // The narrow path with the edge tests in float type `$f`.
             macro_rules! narrow_rows {
@@ -244,7 +257,11 @@ crate::shading::lanes::simd_dispatch! {
                 continue;
             }
             if spans.x1 - spans.x0 < DEPTH_CHUNK as u32 {
-                narrow_rows!(f64);
+                if extent(t.x) <= MEDIUM_EXTENT && extent(t.y) <= MEDIUM_EXTENT {
+                    narrow_rows!(i32);
+                } else {
+                    narrow_rows!(f64);
+                }
                 continue;
             }
             spans.for_each(|py, lo, hi, e| {
@@ -408,6 +425,34 @@ mod tests {
                         let f32_value = e as f32 + step as f32 * i as f32;
                         assert_eq!(f32_value as i64, exact, "edge {k} of {x:?} {y:?}, column {i}");
                         assert!(exact.abs() < 1 << 24);
+                    }
+                }
+            });
+        }
+    }
+
+    /// The i32 edge tests of medium triangles are exact: for triangles spanning up to
+    /// MEDIUM_EXTENT across and down (many exactly that), every edge value the test computes
+    /// on a row of the box, at the columns of its chunks (up to a chunk's width beyond the box
+    /// on either side), is the i64 value, with no overflow on the way.
+    #[test]
+    fn medium_triangles_edge_values_are_exact_in_i32() {
+        let mut rng = Rng(0x3ED1);
+        for n in 0..3000 {
+            let extent = if n % 2 == 0 { MEDIUM_EXTENT as f32 } else { rng.range(256.0, MEDIUM_EXTENT as f32) };
+            let (ox, oy) = (rng.range(0.0, 4096.0) as i32 * 16, rng.range(0.0, 4096.0) as i32 * 16);
+            let mut c = |o: i32, pin: bool| if pin { o } else { o + rng.range(0.0, extent) as i32 };
+            let x = [c(ox, true), ox + extent as i32, c(ox, false)];
+            let y = [c(oy, false), c(oy, true), oy + extent as i32];
+            let t = RasterTriangle::at_corners(x, y);
+            let Some(spans) = Spans::new(&t, [0, 0, 1 << 14, 1 << 14]) else { continue };
+            let reach = DEPTH_CHUNK as i64 - 1;
+            spans.for_each_row(|_, e| {
+                for i in -reach..=(spans.x1 - spans.x0) as i64 + reach {
+                    for (k, (&e, &step)) in e.iter().zip(&spans.step_x).enumerate() {
+                        let exact = e + step * i;
+                        let i32_value = (e as i32).checked_add((step as i32).checked_mul(i as i32).unwrap());
+                        assert_eq!(i32_value.map(i64::from), Some(exact), "edge {k} of {x:?} {y:?}, column {i}");
                     }
                 }
             });
