@@ -178,7 +178,7 @@ mod tests {
                 assert_eq!(table.byte(c), direct(c), "at {c:e} (bits {b:#x})");
             }
         };
-        let (end, half) = (1f32.to_bits() + 1, (1f32.to_bits() + 1) / 2);
+        let (end, half) = (1f32.to_bits() + 1, 1f32.to_bits() / 2);
         std::thread::scope(|s| {
             s.spawn(|| check(0..half));
             s.spawn(|| check(half..end));
