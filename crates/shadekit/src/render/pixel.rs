@@ -12,9 +12,10 @@
 //!
 //! Pixels that are lit per pixel (Phong, threejs flat) and Gouraud pixels go through a
 //! [`LitBatch`]: a triangle's row runs are queued into its lanes and interpolated together, in
-//! SIMD lanes, and a full batch of 64 is lit (`shading::lanes`) and encoded at once. Unlit and textbook-flat
-//! pixels are finished one at a time ([`Prepared::unlit_sample`]). Either way each pixel gets
-//! the same operations, so its bytes do not depend on the batch it was in.
+//! SIMD lanes, and a full batch of [`BATCH`] is lit (`shading::lanes`) and encoded at once.
+//! Unlit and textbook-flat pixels are finished one at a time ([`Prepared::unlit_sample`]).
+//! Either way each pixel gets the same operations, so its bytes do not depend on the batch it
+//! was in.
 
 use super::geometry_pass::{FaceData, GeometryPass};
 use super::prepare::{Draw, Mode, Prepared};

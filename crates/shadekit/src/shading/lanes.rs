@@ -20,8 +20,10 @@ use crate::scene::{LightingModel, MaterialKind};
 use glam::Vec3;
 use std::ops::Range;
 
-/// Points per batch of the renderer.
-pub const BATCH: usize = 64;
+/// Points per batch of the renderer. 128 rather than 64: a batch's fixed costs (lighting and
+/// encoding calls, the runs' copies into the image) spread over twice the pixels, 3–4 % of a
+/// Gouraud bunny frame on Zen 3; 256 gave nothing more (bench/NOTES.md).
+pub const BATCH: usize = 128;
 
 /// `N` vectors as three columns.
 #[derive(Clone, Copy, Debug)]
