@@ -144,7 +144,7 @@ impl<const N: usize> Lanes<N> {
     }
 }
 
-/// Lanes [`shininess_powers`] raises at a time.
+/// Lanes `shininess_powers` raises at a time (16: 8 or 32 are far slower, bench/NOTES.md).
 pub const POW_CHUNK: usize = 16;
 
 /// `x[i]^shininess[i]` of lanes `lanes` (at most [`POW_CHUNK`] of them; entry `i − start`):
