@@ -174,9 +174,9 @@ fn run_length(row: &[u32]) -> usize {
     n + row[n..].iter().take_while(|&&t| t == first).count()
 }
 
-/// `dst.copy_from_slice(src)` for the few dozen bytes of a run, inline: two overlapping
-/// fixed-size copies per size class instead of a call to `memcpy`, whose entry costs more
-/// than such a copy.
+/// `dst.copy_from_slice(src)` for the bytes of a run (up to 255 of them, a batch's longest
+/// run being a tile row of 64 pixels), inline: two overlapping fixed-size copies per size class
+/// instead of a call to `memcpy`, whose entry costs more than such a copy.
 #[inline]
 fn copy_short(dst: &mut [u8], src: &[u8]) {
     assert_eq!(dst.len(), src.len());
@@ -198,6 +198,8 @@ fn copy_short(dst: &mut [u8], src: &[u8]) {
         8..=15 => two!(8),
         16..=31 => two!(16),
         32..=63 => two!(32),
+        64..=127 => two!(64),
+        128..=255 => two!(128),
         _ => dst.copy_from_slice(src),
     }
 }
@@ -593,8 +595,8 @@ mod tests {
 
     #[test]
     fn copy_short_copies_every_length() {
-        let src: Vec<u8> = (0..200u32).map(|i| (i * 7 + 3) as u8).collect();
-        for n in 0..=200 {
+        let src: Vec<u8> = (0..300u32).map(|i| (i * 7 + 3) as u8).collect();
+        for n in 0..=300 {
             let mut dst = vec![0u8; n + 2];
             copy_short(&mut dst[1..n + 1], &src[..n]);
             assert_eq!(&dst[1..n + 1], &src[..n], "length {n}");
