@@ -237,7 +237,7 @@ crate::shading::lanes::simd_dispatch! {
             // for), in vector lanes: in f32 for a small triangle, in i32 for a medium one, else
             // in f64, exactly in each case (see SMALL_EXTENT, MEDIUM_EXTENT and EDGE_BOUND).
             let last = origin + (spans.x1 - spans.x0) as usize;
-            // The narrow path with the edge tests in float type `$f`.
+            // The narrow path with the edge tests in number type `$f`.
             macro_rules! narrow_rows {
                 ($f:ty) => {{
                     let (step_x, bias) = (spans.step_x.map(|s| s as $f), spans.bias.map(|b| b as $f));
@@ -252,12 +252,14 @@ crate::shading::lanes::simd_dispatch! {
                 }};
             }
             let extent = |v: [i32; 3]| v[0].max(v[1]).max(v[2]) as i64 - v[0].min(v[1]).min(v[2]) as i64;
-            if extent(t.x) <= SMALL_EXTENT && extent(t.y) <= SMALL_EXTENT {
+            // The larger of the extents across and down.
+            let extent = extent(t.x).max(extent(t.y));
+            if extent <= SMALL_EXTENT {
                 narrow_rows!(f32);
                 continue;
             }
             if spans.x1 - spans.x0 < DEPTH_CHUNK as u32 {
-                if extent(t.x) <= MEDIUM_EXTENT && extent(t.y) <= MEDIUM_EXTENT {
+                if extent <= MEDIUM_EXTENT {
                     narrow_rows!(i32);
                 } else {
                     narrow_rows!(f64);

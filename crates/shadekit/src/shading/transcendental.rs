@@ -184,8 +184,7 @@ pub fn pow_whole(x: f32, n: u32, bits: u32) -> f32 {
 /// lane loop vectorises (a loop inside it would not).
 #[inline(always)]
 pub fn pow_whole_lanes<const K: usize>(x: [f32; K], n: [u32; K], bits: u32) -> [f32; K] {
-    // |x| turns −0 into +0 (−0 to an odd power would be −0); a negative x is NaN, as in pow.
-    let mut base = x.map(|x| if x < 0.0 { f64::NAN } else { x.abs() as f64 });
+    let mut base = x.map(powering_base);
     let mut r = [1.0f64; K];
     for bit in 0..bits {
         for k in 0..K {
@@ -196,12 +195,23 @@ pub fn pow_whole_lanes<const K: usize>(x: [f32; K], n: [u32; K], bits: u32) -> [
     r.map(|r| r as f32)
 }
 
+/// What binary powering starts from: |x| in f64, which turns −0 into +0 (−0 to an odd power
+/// would be −0); a negative x is NaN, as in [`pow`].
+#[inline(always)]
+fn powering_base(x: f32) -> f64 {
+    if x < 0.0 {
+        f64::NAN
+    } else {
+        x.abs() as f64
+    }
+}
+
 /// [`pow_whole_lanes`] where every lane has the exponent `n`: the same products, with the
 /// choice of each bit made once for all lanes instead of a select per lane (three multiplies
 /// and no selects instead of six and six for `n` = 50, say).
 #[inline(always)]
 pub fn pow_whole_uniform<const K: usize>(x: [f32; K], n: u32) -> [f32; K] {
-    let mut base = x.map(|x| if x < 0.0 { f64::NAN } else { x.abs() as f64 });
+    let mut base = x.map(powering_base);
     let mut r = [1.0f64; K];
     for bit in 0..u32::BITS - n.leading_zeros() {
         if (n >> bit) & 1 != 0 {
@@ -352,12 +362,16 @@ mod tests {
     fn pow_whole_of_lanes_with_one_exponent_is_pow_whole_of_each() {
         let tiny = f32::from_bits(1);
         let specials = [0.0, -0.0, 1.0, -0.5, f32::INFINITY, f32::NAN, tiny, 1e-30, 1e30, 0.999, 1.5, 7.0];
-        let mut xs = samples(16 * 400, 0.0, 1.0, 41).chain(specials.iter().copied().cycle().take(16 * 4));
+        let mut xs = samples(16 * 2 * 400, 0.0, 1.0, 41);
         for e in (1..=WHOLE_MAX).step_by(3).chain([1, 2, 30, 50, 1023]) {
-            let x: [f32; 16] = std::array::from_fn(|_| xs.next().unwrap_or(0.5));
-            let got = pow_whole_uniform(x, e);
-            for (k, &x) in x.iter().enumerate() {
-                assert_eq!(got[k].to_bits(), pow_whole(x, e, 10).to_bits(), "{x}^{e}");
+            // For each exponent, lanes of random cosines, and the special values beside some.
+            let random: [f32; 16] = std::array::from_fn(|_| xs.next().unwrap_or(0.5));
+            let special: [f32; 16] = std::array::from_fn(|k| specials.get(k).copied().unwrap_or(random[k]));
+            for x in [random, special] {
+                let got = pow_whole_uniform(x, e);
+                for (k, &x) in x.iter().enumerate() {
+                    assert_eq!(got[k].to_bits(), pow_whole(x, e, 10).to_bits(), "{x}^{e}");
+                }
             }
         }
     }
