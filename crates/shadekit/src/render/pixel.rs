@@ -26,7 +26,7 @@ use crate::scene::{LightingModel, MaterialKind};
 use crate::shading::lanes::{shade_lanes, simd_dispatch, Lanes, Soa3, BATCH};
 use crate::shading::transcendental::whole_exponent;
 use crate::shading::{Components, SurfaceMaterial};
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 /// What shading a pixel produced, before resolve.
 #[derive(Clone, Copy)]
@@ -118,8 +118,10 @@ fn weight_planes(t: &RasterTriangle, origin: (u32, u32)) -> [Plane<f32>; 3] {
 /// `i` of the mesh; `idx`: the original triangle's vertices, which `t.bary()` refers to).
 #[inline]
 fn attribute_plane(w: &[Plane<f32>; 3], t: &RasterTriangle, idx: [u32; 3], get: impl Fn(usize) -> Vec3) -> Plane<Vec3> {
-    let orig = idx.map(|i| get(i as usize));
-    Plane::weighted(w, t.bary().map(|b| orig[0] * b.x + orig[1] * b.y + orig[2] * b.z))
+    // In 4-lane vectors: the same operations on each component, a third of the instructions.
+    let orig = idx.map(|i| Vec3A::from(get(i as usize)));
+    let p = Plane::weighted(w, t.bary().map(|b| orig[0] * b.x + orig[1] * b.y + orig[2] * b.z));
+    Plane { c: p.c.into(), dx: p.dx.into(), dy: p.dy.into() }
 }
 
 impl Prepared<'_> {
