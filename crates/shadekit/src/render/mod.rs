@@ -78,21 +78,19 @@ enum BandPixels<'f> {
     Gray16(&'f mut [u16]),
 }
 
-/// What a thread's tiles reuse: the visibility buffer, the lit-pixel batch, the tile's visible
-/// triangles and the map from its list to them, the runs waiting for the batch.
+/// What a thread's tiles reuse: the visibility buffer, the lit-pixel batch, the set-ups of the
+/// tile's triangles that are not batched, the runs waiting for the batch.
 #[derive(Default)]
 struct TileScratch<'a> {
     /// The tile's visibility buffer.
     vis: TileVisibility,
     batch: Box<pixel::LitBatch>,
-    /// The tile's visible triangles, in the order their first pixels come (their slots).
-    visible: Vec<VisibleTriangle>,
     /// The shading set-ups of the visible triangles that are not batched (unlit, textbook
     /// flat), whose pixels are finished as they are found. A batched triangle's set-up is
     /// made when its runs are gathered, one at a time.
     shaders: Vec<pixel::TriangleShader<'a>>,
-    /// Per position in the tile's list, its slot, or [`NO_SLOT`].
-    slot_of: Vec<u32>,
+    /// Per position in the tile's list: [`UNSEEN`], [`BATCHED`], or its set-up in `shaders`.
+    shader_of: Vec<u32>,
     /// The batch's encoded colours.
     bytes: Box<resolve::LaneBytes>,
     /// The tile's runs to batch, in row order; the same grouped by triangle (`group_end`: the
@@ -102,21 +100,12 @@ struct TileScratch<'a> {
     group_end: Vec<u32>,
 }
 
-/// A visible triangle of a tile.
-#[derive(Clone, Copy)]
-struct VisibleTriangle {
-    /// Its position in the tile's list.
-    id: u32,
-    /// Not batched: its set-up, in `TileScratch::shaders`; batched: [`NO_SLOT`].
-    shader: u32,
-}
-
 /// A row run of a visible triangle's pixels waiting for the lit batch: 8 bytes (a tile of tiny
 /// triangles queues thousands).
 #[derive(Clone, Copy, Default)]
 struct QueuedRun {
-    /// The triangle's set-up, in `TileScratch::shaders`.
-    slot: u32,
+    /// The triangle's position in the tile's list.
+    position: u32,
     /// The first pixel, relative to the tile's corner, and the run's length.
     x: u8,
     y: u8,
@@ -124,17 +113,21 @@ struct QueuedRun {
 }
 const _: () = assert!(TILE_SIZE <= 255 && std::mem::size_of::<QueuedRun>() == 8);
 
-const NO_SLOT: u32 = u32::MAX;
+/// [`TileScratch::shader_of`]: a triangle whose pixels have not been met yet, or one whose
+/// pixels are batched.
+const UNSEEN: u32 = u32::MAX;
+const BATCHED: u32 = u32::MAX - 1;
 
-/// `runs` grouped by slot into `grouped`: slot 0's first, and each slot's in the order they
-/// come in `runs` (a counting sort; `offsets` is its scratch, one entry per slot).
-fn group_by_slot(runs: &[QueuedRun], slots: usize, offsets: &mut Vec<u32>, grouped: &mut Vec<QueuedRun>) {
+/// `runs` grouped by position into `grouped`: position 0's first, and each position's in the
+/// order they come in `runs` (a counting sort; `offsets` is its scratch, one entry per position
+/// of the tile's list, `positions` of them).
+fn group_by_position(runs: &[QueuedRun], positions: usize, offsets: &mut Vec<u32>, grouped: &mut Vec<QueuedRun>) {
     offsets.clear();
-    offsets.resize(slots, 0);
+    offsets.resize(positions, 0);
     for r in runs {
-        offsets[r.slot as usize] += 1;
+        offsets[r.position as usize] += 1;
     }
-    // Each slot's end, then (stepping back over its runs, last first) its start.
+    // Each position's end, then (stepping back over its runs, last first) its start.
     let mut end = 0;
     for e in offsets.iter_mut() {
         end += *e;
@@ -143,7 +136,7 @@ fn group_by_slot(runs: &[QueuedRun], slots: usize, offsets: &mut Vec<u32>, group
     grouped.clear();
     grouped.resize(runs.len(), QueuedRun::default());
     for r in runs.iter().rev() {
-        let e = &mut offsets[r.slot as usize];
+        let e = &mut offsets[r.position as usize];
         *e -= 1;
         grouped[*e as usize] = *r;
     }
@@ -390,7 +383,7 @@ impl<'s> Renderer<'s> {
         scratch: &mut TileScratch<'a>,
         non_finite: &mut Vec<(u32, u32)>,
     ) {
-        let TileScratch { vis, batch, visible, slot_of, bytes, shaders, queued, by_triangle, group_end } = scratch;
+        let TileScratch { vis, batch, shader_of, bytes, shaders, queued, by_triangle, group_end } = scratch;
         // Whether anything reads a sample's position and normal besides lighting.
         let geometry = !self.colour_only();
         let p = &self.prepared;
@@ -416,10 +409,9 @@ impl<'s> Renderer<'s> {
             return;
         }
         vis.rasterize_into(&pass.triangles, list, rect);
-        visible.clear();
         shaders.clear();
-        slot_of.clear();
-        slot_of.resize(list.len(), NO_SLOT);
+        shader_of.clear();
+        shader_of.resize(list.len(), UNSEEN);
         queued.clear();
         let reported = non_finite.len();
         // Runs of pixels of one triangle (or of none) along each row. The background and the
@@ -436,24 +428,20 @@ impl<'s> Renderer<'s> {
                     fill_background(band, (py - band.y0) as usize * stride + x0 as usize, run);
                     continue;
                 }
-                let slot = &mut slot_of[id as usize];
-                if *slot == NO_SLOT {
-                    *slot = visible.len() as u32;
-                    let shader = if p.is_batched(pass, list[id as usize]) {
-                        NO_SLOT
+                let shader = &mut shader_of[id as usize];
+                if *shader == UNSEEN {
+                    *shader = if p.is_batched(pass, list[id as usize]) {
+                        BATCHED
                     } else {
                         shaders.push(p.triangle_shader(pass, list[id as usize]));
                         shaders.len() as u32 - 1
                     };
-                    visible.push(VisibleTriangle { id, shader });
                 }
-                let slot = *slot;
-                let triangle = visible[slot as usize];
-                if triangle.shader == NO_SLOT {
+                if *shader == BATCHED {
                     let (x, y) = ((x0 - rect[0]) as u8, (py - rect[1]) as u8);
-                    queued.push(QueuedRun { slot, x, y, count: run as u8 });
+                    queued.push(QueuedRun { position: id, x, y, count: run as u8 });
                 } else {
-                    let shader = &shaders[triangle.shader as usize];
+                    let shader = &shaders[*shader as usize];
                     for px in x0..x0 + run as u32 {
                         let sample = p.unlit_sample(shader, px, py);
                         self.write_sample(px, py, &sample, band, non_finite);
@@ -461,10 +449,12 @@ impl<'s> Renderer<'s> {
                 }
             }
         }
-        // Then a triangle at a time, in the order the triangles first appear.
-        group_by_slot(queued, visible.len(), group_end, by_triangle);
-        for group in by_triangle.chunk_by(|a, b| a.slot == b.slot) {
-            let shader = &p.triangle_shader(pass, list[visible[group[0].slot as usize].id as usize]);
+        // Then a triangle at a time, in the tile list's order: the order of the triangles and of
+        // their vertices in memory, which the set-ups then read mostly in sequence (in the order
+        // their first pixels come, a big mesh's set-ups waited on memory: 8 % of its frame).
+        group_by_position(queued, list.len(), group_end, by_triangle);
+        for group in by_triangle.chunk_by(|a, b| a.position == b.position) {
+            let shader = &p.triangle_shader(pass, list[group[0].position as usize]);
             let kind = if shader.is_gouraud() { pixel::BatchKind::Gouraud } else { pixel::BatchKind::Lit };
             let gather = |batch: &mut pixel::LitBatch| match kind {
                 pixel::BatchKind::Lit => p.gather_lit(shader, batch),
@@ -581,15 +571,15 @@ impl<'s> Renderer<'s> {
 
 #[cfg(test)]
 mod tests {
-    use super::{copy_short, group_by_slot, run_length, QueuedRun};
+    use super::{copy_short, group_by_position, run_length, QueuedRun};
 
     #[test]
-    fn runs_are_grouped_by_slot_in_slot_order_keeping_their_order() {
-        let run = |slot: u32, x: u8| QueuedRun { slot, x, y: 0, count: 1 };
+    fn runs_are_grouped_by_position_in_position_order_keeping_their_order() {
+        let run = |position: u32, x: u8| QueuedRun { position, x, y: 0, count: 1 };
         let runs = [run(2, 0), run(0, 1), run(2, 2), run(1, 3), run(0, 4), run(2, 5)];
         let (mut offsets, mut grouped) = (Vec::new(), vec![run(9, 9)]);
-        group_by_slot(&runs, 4, &mut offsets, &mut grouped);
-        let got: Vec<(u32, u8)> = grouped.iter().map(|r| (r.slot, r.x)).collect();
+        group_by_position(&runs, 4, &mut offsets, &mut grouped);
+        let got: Vec<(u32, u8)> = grouped.iter().map(|r| (r.position, r.x)).collect();
         assert_eq!(got, [(0, 1), (0, 4), (1, 3), (2, 0), (2, 2), (2, 5)]);
     }
 
