@@ -12,7 +12,9 @@
 //!
 //! Pixels that are lit per pixel (Phong, threejs flat) and Gouraud pixels go through a
 //! [`LitBatch`]: a triangle's row runs are queued into its lanes and interpolated together, in
-//! SIMD lanes, and a full batch of [`BATCH`] is lit (`shading::lanes`) and encoded at once.
+//! SIMD lanes, and a full batch of [`BATCH`] is lit (`shading::lanes`) and encoded at once. A
+//! triangle of a few pixels fills no vector of its own: its lanes' divisions and square roots
+//! wait for the batch's ([`finish_lit`]), to be done with other triangles' in whole vectors.
 //! Unlit and textbook-flat pixels are finished one at a time ([`Prepared::unlit_sample`]).
 //! Either way each pixel gets the same operations, so its bytes do not depend on the batch it
 //! was in.
@@ -218,7 +220,7 @@ impl Prepared<'_> {
             material_color: s.color.is_none().then_some(m.color),
             orthographic: self.orthographic,
         };
-        interpolate_lit(&triangle, &batch.at, lanes.clone(), &mut batch.lanes);
+        interpolate_lit(&triangle, &batch.at, lanes.clone(), &mut batch.lanes, &mut batch.unfinished);
         batch.fill_material(s.draw.material, m, lanes.start);
         batch.gathered = lanes.end;
     }
@@ -259,6 +261,7 @@ impl Prepared<'_> {
     pub fn light_batch(&self, batch: &mut LitBatch) {
         assert!(batch.is_gathered(), "every queued lane interpolated before lighting");
         if batch.kind == BatchKind::Lit {
+            finish_lit(&mut batch.unfinished, &mut batch.lanes);
             shade_lanes(self.model, &self.lights, &mut batch.lanes);
         }
     }
@@ -305,23 +308,131 @@ struct LitTriangle {
 
 simd_dispatch! {
     /// The position, normal, view vector and base colour of the pixels at `at` in `lanes`,
-    /// into the same lanes of `b`. Branch-free per pixel (the choices are selects), so it runs
-    /// in SIMD lanes with the same operations, hence bits, as pixel by pixel.
-    fn interpolate_lit(t: &LitTriangle, at: &PixelCoords, lanes: std::ops::Range<usize>, b: &mut Lanes<BATCH>) {
-        // The common case (smooth normals, the material colour, a perspective camera) without
-        // the work of the others.
+    /// into the same lanes of `b`, or for the common cases what [`finish_lit`] makes them from
+    /// (see [`Unfinished`]). Branch-free per pixel (the choices are selects), so it runs in
+    /// SIMD lanes with the same operations, hence bits, as pixel by pixel.
+    fn interpolate_lit(
+        t: &LitTriangle,
+        at: &PixelCoords,
+        lanes: std::ops::Range<usize>,
+        b: &mut Lanes<BATCH>,
+        u: &mut Unfinished,
+    ) {
+        // The common cases (the material colour, a perspective camera) without the work of
+        // the others; for a few lanes, with the divisions and square roots left to `finish_lit`.
+        let defer = lanes.len() < DEFER_BELOW;
+        let finish = |u: &mut Unfinished, f: Finish| {
+            u.finish[lanes.clone()].fill(if defer { f } else { Finish::Done } as u8);
+            if defer {
+                u.mark(lanes.clone());
+            }
+        };
         match (t.face_normal, t.material_color, t.orthographic) {
             (None, Some(color), false) => {
                 b.base_color.fill(lanes.clone(), color);
-                interpolate::<SMOOTH>(t, at, lanes, b);
+                finish(u, Finish::Smooth);
+                if defer {
+                    u.sign[lanes.clone()].fill(t.sign);
+                    interpolate::<SMOOTH, true>(t, at, lanes, b, u);
+                } else {
+                    interpolate::<SMOOTH, false>(t, at, lanes, b, u);
+                }
             }
             (Some(face), Some(color), false) => {
                 b.base_color.fill(lanes.clone(), color);
                 b.normal.fill(lanes.clone(), face);
-                interpolate::<FLAT>(t, at, lanes, b);
+                finish(u, Finish::Flat);
+                if defer {
+                    interpolate::<FLAT, true>(t, at, lanes, b, u);
+                } else {
+                    interpolate::<FLAT, false>(t, at, lanes, b, u);
+                }
             }
-            _ => interpolate::<ANY>(t, at, lanes, b),
+            _ => {
+                u.finish[lanes.clone()].fill(Finish::Done as u8);
+                interpolate::<ANY, false>(t, at, lanes, b, u);
+            }
         }
+    }
+}
+
+/// A triangle's lanes in a gather are finished by [`finish_lit`] when they are fewer than this
+/// (a vector's worth and more are finished where they are interpolated, in whole vectors).
+const DEFER_BELOW: usize = FINISH_CHUNK;
+
+/// Lanes [`finish_lit`] takes at a time: an AVX2 vector of f32.
+const FINISH_CHUNK: usize = 8;
+const _: () = assert!(BATCH.is_multiple_of(FINISH_CHUNK) && BATCH / FINISH_CHUNK <= 32);
+
+/// What [`finish_lit`] still does to a lane of a lit batch.
+#[repr(u8)]
+#[derive(Clone, Copy)]
+enum Finish {
+    /// The position, the view vector and the normal: the lane holds the planes' values of the
+    /// position and normal, undivided and unnormalised, its divisor and its normal's sign.
+    Smooth,
+    /// The position and the view vector: as `Smooth`, with the face normal (final).
+    Flat,
+    /// Nothing: the lane is final.
+    Done,
+}
+
+/// The per-lane values a lit batch's interpolation leaves for [`finish_lit`], which divides
+/// and normalises all of a batch's lanes at once: a triangle of a big mesh has one to a few
+/// pixels, too few for a vector of its own, and the divisions and square roots, done a lane at
+/// a time, were most of its interpolation.
+pub struct Unfinished {
+    /// Bit `c`: lanes `c·FINISH_CHUNK ..` (a chunk) hold an unfinished lane.
+    chunks: u32,
+    /// `Σ λₖ/wₖ` at the lane's pixel.
+    divisor: [f32; BATCH],
+    /// −1 on back faces: the normal is flipped.
+    sign: [f32; BATCH],
+    /// A [`Finish`].
+    finish: [u8; BATCH],
+}
+
+impl Default for Unfinished {
+    fn default() -> Self {
+        Unfinished { chunks: 0, divisor: [1.0; BATCH], sign: [1.0; BATCH], finish: [Finish::Done as u8; BATCH] }
+    }
+}
+
+impl Unfinished {
+    /// Notes that `lanes` are unfinished.
+    fn mark(&mut self, lanes: std::ops::Range<usize>) {
+        let (first, last) = (lanes.start / FINISH_CHUNK, (lanes.end - 1) / FINISH_CHUNK);
+        self.chunks |= (u32::MAX >> (31 - last)) & (u32::MAX << first);
+    }
+}
+
+simd_dispatch! {
+    /// Finishes the lanes [`interpolate_lit`] left unfinished: the perspective division of the
+    /// position, the view vector, the normal's normalisation and sign — the operations
+    /// [`interpolate`]'s general loop gives them, lane by lane. A chunk of lanes at a time, in
+    /// SIMD lanes, over the chunks that hold one (the finished lanes there are kept).
+    fn finish_lit(u: &mut Unfinished, b: &mut Lanes<BATCH>) {
+        let mut chunks = std::mem::take(&mut u.chunks);
+        while chunks != 0 {
+            let c = chunks.trailing_zeros() as usize * FINISH_CHUNK;
+            chunks &= chunks - 1;
+            finish_chunk(u, b, c);
+        }
+    }
+}
+
+/// [`finish_lit`]'s work on lanes `c .. c + FINISH_CHUNK`: branch-free, so one vector's worth.
+#[inline(always)]
+fn finish_chunk(u: &Unfinished, b: &mut Lanes<BATCH>, c: usize) {
+    assert!(c + FINISH_CHUNK <= BATCH, "a chunk within the batch");
+    for k in c..c + FINISH_CHUNK {
+        let (finish, position, normal) = (u.finish[k], b.position.get(k), b.normal.get(k));
+        let p = position * (1.0 / u.divisor[k]);
+        let done = finish == Finish::Done as u8;
+        b.position.set(k, if done { position } else { p });
+        b.view.set(k, if done { b.view.get(k) } else { (-p).normalize_or_zero() });
+        let smooth = normal.normalize_or_zero() * u.sign[k];
+        b.normal.set(k, if finish == Finish::Smooth as u8 { smooth } else { normal });
     }
 }
 
@@ -332,48 +443,86 @@ const SMOOTH: u8 = 0;
 const FLAT: u8 = 1;
 const ANY: u8 = 2;
 
-/// [`interpolate_lit`]'s loop for the triangles of case `CASE`. Each case skips what its
-/// triangles do not need and gives the others' bits: the general loop's choices are selects of
-/// values computed the same way. It writes through `b` at indices the assert bounds, which is
-/// what lets the compiler vectorise it (separate output slices would each need a run-time
-/// overlap check).
+/// [`interpolate_lit`]'s loop for the triangles of case `CASE`; with `DEFER` (the two common
+/// cases only) it evaluates the planes and leaves the rest to [`finish_lit`]. Each case skips
+/// what its triangles do not need and gives the general loop's bits: its choices are selects of
+/// values computed the same way, and `finish_lit` does the same operations. It writes through
+/// `b` at indices the assert bounds, which is what lets the compiler vectorise it (separate
+/// output slices would each need a run-time overlap check).
 #[inline(always)]
-fn interpolate<const CASE: u8>(
+fn interpolate<const CASE: u8, const DEFER: bool>(
     run: &LitTriangle,
     at: &PixelCoords,
     lanes: std::ops::Range<usize>,
     b: &mut Lanes<BATCH>,
+    u: &mut Unfinished,
 ) {
     let (start, n) = (lanes.start, lanes.len());
     assert!(start + n <= BATCH, "lanes within the batch");
-    let face = run.face_normal.unwrap_or(Vec3::ZERO);
-    let material_color = run.material_color.unwrap_or(Vec3::ZERO);
-    let (use_face, use_material, ortho) = (run.face_normal.is_some(), run.material_color.is_some(), run.orthographic);
+    if !DEFER && n >= FINISH_CHUNK {
+        // Whole vectors, the last one ending with the lanes (overlapping the one before: its
+        // lanes are computed twice, to the same values), so no lane goes to a scalar loop.
+        let mut c = 0;
+        loop {
+            let first = start + c.min(n - FINISH_CHUNK);
+            assert!(first + FINISH_CHUNK <= BATCH);
+            for k in first..first + FINISH_CHUNK {
+                interpolate_lane::<CASE, DEFER>(run, at, k, b, u);
+            }
+            c += FINISH_CHUNK;
+            if c >= n {
+                return;
+            }
+        }
+    }
     // Over lane numbers bounded by BATCH in the loop condition itself: then the compiler drops
     // the arrays' bounds checks, which would otherwise be a second loop exit and leave 1 to 16
     // pixels of every call to a scalar loop.
     for k in start..(start + n).min(BATCH) {
-        let (x, y) = (at.x[k], at.y[k]);
-        let inv = 1.0 / run.divisor.at(x, y);
-        let p = run.position.at(x, y) * inv;
-        let v = (-p).normalize_or_zero();
-        b.position.set(k, p);
-        if CASE == FLAT {
-            b.view.set(k, v);
-            continue;
-        }
-        // The divisor is positive, so the normal's direction needs no division.
-        let smooth = run.normal.at(x, y).normalize_or_zero() * run.sign;
-        if CASE == SMOOTH {
-            b.normal.set(k, smooth);
-            b.view.set(k, v);
-        } else {
-            let color = run.color.at(x, y) * inv;
-            b.normal.set(k, if use_face { face } else { smooth });
-            b.view.set(k, if ortho { Vec3::Z } else { v });
-            b.base_color.set(k, if use_material { material_color } else { color });
-        }
+        interpolate_lane::<CASE, DEFER>(run, at, k, b, u);
     }
+}
+
+/// [`interpolate`]'s work on lane `k`.
+#[inline(always)]
+fn interpolate_lane<const CASE: u8, const DEFER: bool>(
+    run: &LitTriangle,
+    at: &PixelCoords,
+    k: usize,
+    b: &mut Lanes<BATCH>,
+    u: &mut Unfinished,
+) {
+    let face = run.face_normal.unwrap_or(Vec3::ZERO);
+    let material_color = run.material_color.unwrap_or(Vec3::ZERO);
+    let (use_face, use_material, ortho) = (run.face_normal.is_some(), run.material_color.is_some(), run.orthographic);
+    let (x, y) = (at.x[k], at.y[k]);
+    if DEFER {
+        u.divisor[k] = run.divisor.at(x, y);
+        b.position.set(k, run.position.at(x, y));
+        if CASE == SMOOTH {
+            b.normal.set(k, run.normal.at(x, y));
+        }
+        return;
+    }
+    let inv = 1.0 / run.divisor.at(x, y);
+    let p = run.position.at(x, y) * inv;
+    let v = (-p).normalize_or_zero();
+    b.position.set(k, p);
+    if CASE == FLAT {
+        b.view.set(k, v);
+        return;
+    }
+    // The divisor is positive, so the normal's direction needs no division.
+    let smooth = run.normal.at(x, y).normalize_or_zero() * run.sign;
+    if CASE == SMOOTH {
+        b.normal.set(k, smooth);
+        b.view.set(k, v);
+        return;
+    }
+    let color = run.color.at(x, y) * inv;
+    b.normal.set(k, if use_face { face } else { smooth });
+    b.view.set(k, if ortho { Vec3::Z } else { v });
+    b.base_color.set(k, if use_material { material_color } else { color });
 }
 
 /// What the pixels of one Gouraud triangle interpolate.
@@ -490,6 +639,8 @@ const CHUNK_STEPS: [f32; QUEUE_CHUNK] = {
 pub struct LitBatch {
     pub kind: BatchKind,
     pub lanes: Lanes<BATCH>,
+    /// What [`finish_lit`] does to the lanes of a lit batch before they are lit.
+    unfinished: Unfinished,
     at: PixelCoords,
     /// Lanes `gathered..lanes.len` are queued and not yet interpolated.
     gathered: usize,
@@ -511,6 +662,7 @@ impl Default for LitBatch {
         LitBatch {
             kind: BatchKind::Lit,
             lanes: Lanes::default(),
+            unfinished: Unfinished::default(),
             at: PixelCoords { x: [0.0; BATCH + QUEUE_CHUNK], y: [0.0; BATCH + QUEUE_CHUNK] },
             gathered: 0,
             emissive: Soa3::ZERO,
@@ -588,6 +740,7 @@ impl LitBatch {
     }
 
     pub fn clear(&mut self) {
+        self.unfinished.chunks = 0;
         self.lanes.len = 0;
         self.summed = false;
         self.gathered = 0;
@@ -653,6 +806,57 @@ mod tests {
     fn plane(rng: &mut Rng) -> Plane<Vec3> {
         let mut vec = || Vec3::new(value(rng), value(rng), value(rng));
         Plane { c: vec(), dx: vec(), dy: vec() }
+    }
+
+    /// Whatever path a lane takes — finished where it is interpolated, in whole vectors or one
+    /// by one, or left to `finish_lit` — it gets the general loop's bits.
+    #[test]
+    fn lit_lanes_get_the_general_loops_bits_on_every_path() {
+        let mut rng = Rng(0x11F1_7A5E);
+        let mut at = PixelCoords { x: [0.0; BATCH + QUEUE_CHUNK], y: [0.0; BATCH + QUEUE_CHUNK] };
+        for k in 0..BATCH {
+            (at.x[k], at.y[k]) = ((rng.next() * 64.0).floor(), (rng.next() * 64.0).floor());
+        }
+        let bits = |s: &Soa3<BATCH>, k: usize| s.get(k).to_array().map(f32::to_bits);
+        let (mut b, mut u) = (Lanes::<BATCH>::default(), Unfinished::default());
+        let mut checked = 0;
+        for round in 0..300 {
+            let flat = round % 3 == 0;
+            let vec = |rng: &mut Rng| Vec3::new(value(rng), value(rng), value(rng));
+            let (face, material) = (vec(&mut rng), vec(&mut rng));
+            let t = LitTriangle {
+                // A divisor that stays positive over the tile, as a triangle's does.
+                divisor: Plane { c: 0.5 + rng.next(), dx: rng.next() * 1e-3, dy: rng.next() * 1e-3 },
+                position: plane(&mut rng),
+                normal: plane(&mut rng),
+                color: plane(&mut rng),
+                sign: if round % 2 == 0 { 1.0 } else { -1.0 },
+                face_normal: flat.then_some(face),
+                material_color: Some(material),
+                orthographic: false,
+            };
+            // Runs of 1 to 40 lanes from assorted starts, so that chunks hold lanes of other
+            // runs, finished and not.
+            let n = [1, 2, 3, 5, 7, 8, 9, 15, 16, 17, 23, 40][round % 12];
+            let start = (rng.next() * (BATCH - n) as f32) as usize;
+            let lanes = start..start + n;
+            interpolate_lit(&t, &at, lanes.clone(), &mut b, &mut u);
+            let deferred = u.chunks != 0;
+            assert_eq!(deferred, n < DEFER_BELOW, "{n} lanes");
+            finish_lit(&mut u, &mut b);
+            let (mut r, mut ru) = (Lanes::<BATCH>::default(), Unfinished::default());
+            r.base_color.fill(lanes.clone(), t.material_color.unwrap());
+            interpolate::<ANY, false>(&t, &at, lanes.clone(), &mut r, &mut ru);
+            for k in lanes {
+                let what = format!("lane {k} of {n} from {start}, flat {flat}");
+                assert_eq!(bits(&b.position, k), bits(&r.position, k), "position, {what}");
+                assert_eq!(bits(&b.view, k), bits(&r.view, k), "view, {what}");
+                assert_eq!(bits(&b.normal, k), bits(&r.normal, k), "normal, {what}");
+                assert_eq!(bits(&b.base_color, k), bits(&r.base_color, k), "colour, {what}");
+                checked += 1;
+            }
+        }
+        assert!(checked > 3000);
     }
 
     #[test]
