@@ -462,18 +462,14 @@ fn interpolate<const CASE: u8, const DEFER: bool>(
     if !DEFER && n >= FINISH_CHUNK {
         // Whole vectors, the last one ending with the lanes (overlapping the one before: its
         // lanes are computed twice, to the same values), so no lane goes to a scalar loop.
-        let mut c = 0;
-        loop {
-            let first = start + c.min(n - FINISH_CHUNK);
+        for i in 0..n.div_ceil(FINISH_CHUNK) {
+            let first = start + (i * FINISH_CHUNK).min(n - FINISH_CHUNK);
             assert!(first + FINISH_CHUNK <= BATCH);
             for k in first..first + FINISH_CHUNK {
                 interpolate_lane::<CASE, DEFER>(run, at, k, b, u);
             }
-            c += FINISH_CHUNK;
-            if c >= n {
-                return;
-            }
         }
+        return;
     }
     // Over lane numbers bounded by BATCH in the loop condition itself: then the compiler drops
     // the arrays' bounds checks, which would otherwise be a second loop exit and leave 1 to 16
@@ -589,14 +585,39 @@ fn sum_gouraud_lanes<const EMITTED: bool>(
 ) {
     let (start, n) = (lanes.start, lanes.len());
     assert!(start + n <= BATCH, "lanes within the batch");
-    let [ta, td, ts] = run.planes.lit;
-    for k in start..(start + n).min(BATCH) {
-        let (x, y) = (at.x[k], at.y[k]);
-        let inv = 1.0 / run.divisor.at(x, y);
-        // `Components::sum`'s grouping: ((diffuse + ambient) + specular) + emitted.
-        let lit = td.at(x, y) * inv + ta.at(x, y) * inv + ts.at(x, y) * inv;
-        sum.set(k, if EMITTED { lit + te.at(x, y) * inv } else { lit });
+    if n >= FINISH_CHUNK {
+        // Whole vectors, as in `interpolate`.
+        for i in 0..n.div_ceil(FINISH_CHUNK) {
+            let first = start + (i * FINISH_CHUNK).min(n - FINISH_CHUNK);
+            assert!(first + FINISH_CHUNK <= BATCH);
+            for k in first..first + FINISH_CHUNK {
+                sum_gouraud_lane::<EMITTED>(run, &te, at, k, sum);
+            }
+        }
+        return;
     }
+    for k in start..(start + n).min(BATCH) {
+        sum_gouraud_lane::<EMITTED>(run, &te, at, k, sum);
+    }
+}
+
+/// [`sum_gouraud_lanes`]'s work on lane `k` (a function, not a closure: `simd_dispatch`'s
+/// copies for each instruction set inline functions, but call closures compiled for the
+/// baseline).
+#[inline(always)]
+fn sum_gouraud_lane<const EMITTED: bool>(
+    run: &GouraudTriangle,
+    te: &Plane<Vec3>,
+    at: &PixelCoords,
+    k: usize,
+    sum: &mut Soa3<BATCH>,
+) {
+    let [ta, td, ts] = &run.planes.lit;
+    let (x, y) = (at.x[k], at.y[k]);
+    let inv = 1.0 / run.divisor.at(x, y);
+    // `Components::sum`'s grouping: ((diffuse + ambient) + specular) + emitted.
+    let lit = td.at(x, y) * inv + ta.at(x, y) * inv + ts.at(x, y) * inv;
+    sum.set(k, if EMITTED { lit + te.at(x, y) * inv } else { lit });
 }
 
 /// What a [`LitBatch`]'s lanes hold.
@@ -885,7 +906,9 @@ mod tests {
                 planes: GouraudPlanes { emitted: emitted.then_some(run.planes.emitted.unwrap()), ..run.planes },
                 ..run
             };
-            let lanes = 3..BATCH - 5;
+            // Runs shorter than a vector, of whole vectors, and between (the last vector
+            // overlapping the one before).
+            let lanes = 3..3 + [1, 5, 8, 13, 29, BATCH - 8][round % 6];
             let (mut b, mut emissive) = (Lanes::<BATCH>::default(), Soa3::ZERO);
             interpolate_gouraud(&run, &at, lanes.clone(), &mut b, &mut emissive);
             let mut sum = Soa3::ZERO;
