@@ -48,6 +48,14 @@ struct Plane<T> {
     dy: T,
 }
 
+impl Plane<Vec3> {
+    /// The plane in 4-lane vectors: the same operations on each component, in one instruction.
+    #[inline(always)]
+    fn wide(&self) -> Plane<Vec3A> {
+        Plane { c: self.c.into(), dx: self.dx.into(), dy: self.dy.into() }
+    }
+}
+
 impl<T> Plane<T>
 where
     T: Copy + std::ops::Mul<f32, Output = T> + std::ops::Add<Output = T>,
@@ -459,47 +467,45 @@ fn interpolate<const CASE: u8, const DEFER: bool>(
 ) {
     let (start, n) = (lanes.start, lanes.len());
     assert!(start + n <= BATCH, "lanes within the batch");
-    if !DEFER && n >= FINISH_CHUNK {
+    if DEFER {
+        // Fewer lanes than a vector: each lane's three components side by side in one instead.
+        let (position, normal) = (run.position.wide(), run.normal.wide());
+        for k in start..(start + n).min(BATCH) {
+            let (x, y) = (at.x[k], at.y[k]);
+            u.divisor[k] = run.divisor.at(x, y);
+            b.position.set(k, position.at(x, y).into());
+            if CASE == SMOOTH {
+                b.normal.set(k, normal.at(x, y).into());
+            }
+        }
+        return;
+    }
+    if n >= FINISH_CHUNK {
         // Whole vectors, the last one ending with the lanes (overlapping the one before: its
         // lanes are computed twice, to the same values), so no lane goes to a scalar loop.
         for i in 0..n.div_ceil(FINISH_CHUNK) {
             let first = start + (i * FINISH_CHUNK).min(n - FINISH_CHUNK);
             assert!(first + FINISH_CHUNK <= BATCH);
             for k in first..first + FINISH_CHUNK {
-                interpolate_lane::<CASE, DEFER>(run, at, k, b, u);
+                interpolate_lane::<CASE>(run, at, k, b);
             }
         }
         return;
     }
-    // Over lane numbers bounded by BATCH in the loop condition itself: then the compiler drops
-    // the arrays' bounds checks, which would otherwise be a second loop exit and leave 1 to 16
-    // pixels of every call to a scalar loop.
+    // A few lanes of the general case. Over lane numbers bounded by BATCH in the loop
+    // condition itself: then the compiler drops the arrays' bounds checks.
     for k in start..(start + n).min(BATCH) {
-        interpolate_lane::<CASE, DEFER>(run, at, k, b, u);
+        interpolate_lane::<CASE>(run, at, k, b);
     }
 }
 
-/// [`interpolate`]'s work on lane `k`.
+/// [`interpolate`]'s work on lane `k`, finished.
 #[inline(always)]
-fn interpolate_lane<const CASE: u8, const DEFER: bool>(
-    run: &LitTriangle,
-    at: &PixelCoords,
-    k: usize,
-    b: &mut Lanes<BATCH>,
-    u: &mut Unfinished,
-) {
+fn interpolate_lane<const CASE: u8>(run: &LitTriangle, at: &PixelCoords, k: usize, b: &mut Lanes<BATCH>) {
     let face = run.face_normal.unwrap_or(Vec3::ZERO);
     let material_color = run.material_color.unwrap_or(Vec3::ZERO);
     let (use_face, use_material, ortho) = (run.face_normal.is_some(), run.material_color.is_some(), run.orthographic);
     let (x, y) = (at.x[k], at.y[k]);
-    if DEFER {
-        u.divisor[k] = run.divisor.at(x, y);
-        b.position.set(k, run.position.at(x, y));
-        if CASE == SMOOTH {
-            b.normal.set(k, run.normal.at(x, y));
-        }
-        return;
-    }
     let inv = 1.0 / run.divisor.at(x, y);
     let p = run.position.at(x, y) * inv;
     let v = (-p).normalize_or_zero();
@@ -596,8 +602,14 @@ fn sum_gouraud_lanes<const EMITTED: bool>(
         }
         return;
     }
+    // Fewer lanes than a vector: each lane's three components side by side in one instead.
+    let [ta, td, ts] = [run.planes.lit[0].wide(), run.planes.lit[1].wide(), run.planes.lit[2].wide()];
+    let te = te.wide();
     for k in start..(start + n).min(BATCH) {
-        sum_gouraud_lane::<EMITTED>(run, &te, at, k, sum);
+        let (x, y) = (at.x[k], at.y[k]);
+        let inv = 1.0 / run.divisor.at(x, y);
+        let lit = td.at(x, y) * inv + ta.at(x, y) * inv + ts.at(x, y) * inv;
+        sum.set(k, if EMITTED { lit + te.at(x, y) * inv } else { lit }.into());
     }
 }
 
