@@ -454,12 +454,8 @@ impl<'s> Renderer<'s> {
         // their first pixels come, a big mesh's set-ups waited on memory: 8 % of its frame).
         group_by_position(queued, list.len(), group_end, by_triangle);
         for group in by_triangle.chunk_by(|a, b| a.position == b.position) {
-            let shader = &p.triangle_shader(pass, list[group[0].position as usize]);
-            let kind = if shader.is_gouraud() { pixel::BatchKind::Gouraud } else { pixel::BatchKind::Lit };
-            let gather = |batch: &mut pixel::LitBatch| match kind {
-                pixel::BatchKind::Lit => p.gather_lit(shader, batch),
-                pixel::BatchKind::Gouraud => p.gather_gouraud(shader, geometry, batch),
-            };
+            let triangle = &p.batched_triangle(pass, list[group[0].position as usize]);
+            let kind = triangle.kind();
             if !batch.start(kind) {
                 self.write_lit_batch(batch, bytes, band, non_finite);
                 batch.start(kind);
@@ -469,15 +465,15 @@ impl<'s> Renderer<'s> {
                 let mut done = 0;
                 while done < count {
                     let take = (count - done).min(batch.room() as u32);
-                    batch.queue_run(shader, x0 + done, y, take as usize);
+                    batch.queue_run(triangle, x0 + done, y, take as usize);
                     done += take;
                     if batch.room() == 0 {
-                        gather(batch);
+                        p.gather(triangle, geometry, batch);
                         self.write_lit_batch(batch, bytes, band, non_finite);
                     }
                 }
             }
-            gather(batch);
+            p.gather(triangle, geometry, batch);
         }
         self.write_lit_batch(batch, bytes, band, non_finite);
         // Non-finite pixels reported in row order within the tile, whatever order they were

@@ -19,7 +19,7 @@
 //! Either way each pixel gets the same operations, so its bytes do not depend on the batch it
 //! was in.
 
-use super::geometry_pass::{FaceData, GeometryPass};
+use super::geometry_pass::{DrawVertices, FaceData, GeometryPass};
 use super::prepare::{Draw, Mode, Prepared};
 use crate::raster::setup::RasterTriangle;
 use crate::raster::triangles::TriangleList;
@@ -72,7 +72,8 @@ where
     }
 }
 
-/// A triangle's shading inputs, set up once and evaluated at each of its pixels.
+/// The shading inputs of a triangle whose pixels are finished one at a time (unlit, textbook
+/// flat), set up once and evaluated at each of its pixels.
 pub struct TriangleShader<'a> {
     draw: &'a Draw<'a>,
     material: &'a SurfaceMaterial,
@@ -86,7 +87,31 @@ pub struct TriangleShader<'a> {
     position: Option<Plane<Vec3>>,
     normal: Option<Plane<Vec3>>,
     color: Option<Plane<Vec3>>,
-    gouraud: Option<GouraudPlanes>,
+}
+
+/// The shading inputs of a triangle whose pixels go through a [`LitBatch`] (lit per pixel, or
+/// Gouraud): what its lanes interpolate, set up once per tile it is visible in.
+pub struct BatchedTriangle<'a> {
+    /// The first pixel of its box: the origin of its planes.
+    origin: (u32, u32),
+    material_index: usize,
+    material: &'a SurfaceMaterial,
+    planes: BatchedPlanes,
+}
+
+enum BatchedPlanes {
+    Lit(LitTriangle),
+    Gouraud(GouraudTriangle),
+}
+
+impl BatchedTriangle<'_> {
+    /// The kind of batch its lanes go into.
+    pub fn kind(&self) -> BatchKind {
+        match self.planes {
+            BatchedPlanes::Lit(_) => BatchKind::Lit,
+            BatchedPlanes::Gouraud(_) => BatchKind::Gouraud,
+        }
+    }
 }
 
 /// A Gouraud triangle's term planes.
@@ -101,10 +126,44 @@ struct GouraudPlanes {
     emitted: Option<Plane<Vec3>>,
 }
 
-impl TriangleShader<'_> {
-    /// A Gouraud triangle: its pixels interpolate terms lit at the vertices.
-    pub fn is_gouraud(&self) -> bool {
-        self.gouraud.is_some()
+/// What every set-up of a visible triangle starts from.
+struct SetUp<'a> {
+    t: &'a RasterTriangle,
+    draw: &'a Draw<'a>,
+    verts: &'a DrawVertices,
+    /// The original triangle's vertices, which `t.bary()` refers to.
+    idx: [u32; 3],
+    origin: (u32, u32),
+    /// The planes of λₖ/wₖ, and their sum: the perspective divisor.
+    weights: [Plane<f32>; 3],
+    divisor: Plane<f32>,
+}
+
+impl SetUp<'_> {
+    /// The plane of a vertex attribute (`get(i)`: its value at vertex `i` of the mesh).
+    #[inline]
+    fn plane(&self, get: impl Fn(usize) -> Vec3) -> Plane<Vec3> {
+        attribute_plane(&self.weights, self.t, self.idx, get)
+    }
+
+    /// The planes of the draw's view-space positions, normals and vertex colours, where it
+    /// keeps them.
+    fn vertex_planes(&self) -> [Option<Plane<Vec3>>; 3] {
+        let out = &self.verts.out;
+        [
+            (!out.view_position.is_empty()).then(|| self.plane(|i| out.view_position[i])),
+            out.view_normal.as_deref().map(|n| self.plane(|i| n[i])),
+            self.verts.base_color.as_deref().map(|c| self.plane(|i| c[i])),
+        ]
+    }
+
+    /// −1 on back faces: the normal is flipped.
+    fn sign(&self) -> f32 {
+        if self.t.back_facing() {
+            -1.0
+        } else {
+            1.0
+        }
     }
 }
 
@@ -135,62 +194,89 @@ fn attribute_plane(w: &[Plane<f32>; 3], t: &RasterTriangle, idx: [u32; 3], get: 
 }
 
 impl Prepared<'_> {
-    /// Sets up the shading of visible triangle `id`.
-    pub fn triangle_shader<'a>(&'a self, pass: &'a GeometryPass, id: u32) -> TriangleShader<'a> {
+    /// What the set-ups of visible triangle `id` start from.
+    fn set_up<'a>(&'a self, pass: &'a GeometryPass, id: u32) -> SetUp<'a> {
         let t = pass.triangles.get(id);
         let draw = &self.draws[t.draw as usize];
-        let verts = &pass.vertices[t.draw as usize];
         let first = draw.first_index + t.triangle() as usize * 3;
         let idx = [draw.mesh.indices[first], draw.mesh.indices[first + 1], draw.mesh.indices[first + 2]];
-        let needs_face = draw.mode == Mode::Flat || draw.mode == Mode::Unlit && verts.out.view_normal.is_none();
         let bounds = t.bounds();
         let origin = (bounds[0], bounds[1]);
-        let w = weight_planes(t, origin);
-        let divisor = Plane::weighted(&w, [1.0f32; 3]);
-        let plane = |attr: &[Vec3]| attribute_plane(&w, t, idx, |i| attr[i]);
-        let position = (!verts.out.view_position.is_empty()).then(|| plane(&verts.out.view_position));
-        let normal = verts.out.view_normal.as_deref().map(plane);
-        let color = verts.base_color.as_deref().map(plane);
-        let gouraud = if draw.mode == Mode::Gouraud {
-            let per_vertex = if t.back_facing() { &verts.gouraud_back } else { &verts.gouraud_front };
-            let g = per_vertex.as_ref().expect("gouraud results for the drawn side");
-            let emissive = self.materials[draw.material].emissive;
-            // A frame that is only the colour image (the draw keeps no positions then) reads the
-            // emitted term only in the sum, where a zero one adds nothing (see
-            // `GouraudPlanes::emitted`).
-            let emitted =
-                (position.is_some() || emissive != Vec3::ZERO).then(|| attribute_plane(&w, t, idx, |_| emissive));
-            Some(GouraudPlanes {
-                lit: [
-                    attribute_plane(&w, t, idx, |i| g[i].ambient),
-                    attribute_plane(&w, t, idx, |i| g[i].diffuse),
-                    attribute_plane(&w, t, idx, |i| g[i].specular),
-                ],
-                emitted,
-            })
-        } else {
-            None
-        };
+        let weights = weight_planes(t, origin);
+        let divisor = Plane::weighted(&weights, [1.0f32; 3]);
+        SetUp { t, draw, verts: &pass.vertices[t.draw as usize], idx, origin, weights, divisor }
+    }
+
+    /// Sets up the shading of visible triangle `id`, one that is not batched
+    /// ([`Self::is_batched`]).
+    pub fn triangle_shader<'a>(&'a self, pass: &'a GeometryPass, id: u32) -> TriangleShader<'a> {
+        let s = self.set_up(pass, id);
+        let draw = s.draw;
+        debug_assert!(!self.mode_lit_per_pixel(draw.mode) && draw.mode != Mode::Gouraud);
+        let needs_face = draw.mode == Mode::Flat || draw.mode == Mode::Unlit && s.verts.out.view_normal.is_none();
+        let [position, normal, color] = s.vertex_planes();
         TriangleShader {
             draw,
             material: &self.materials[draw.material],
-            face: if needs_face { self.face_data(draw, verts, idx) } else { FaceData::default() },
-            back_facing: t.back_facing(),
-            origin,
-            divisor,
+            face: if needs_face { self.face_data(draw, s.verts, s.idx) } else { FaceData::default() },
+            back_facing: s.t.back_facing(),
+            origin: s.origin,
+            divisor: s.divisor,
             position,
             normal,
             color,
-            gouraud,
         }
     }
 
-    /// Whether the pixels of `s` need lighting per pixel (queued in a [`LitBatch`]) rather
-    /// than being finished where they are interpolated.
-    pub fn lit_per_pixel(&self, s: &TriangleShader) -> bool {
-        self.mode_lit_per_pixel(s.draw.mode)
+    /// Sets up the shading of visible triangle `id`, one that is batched ([`Self::is_batched`]).
+    pub fn batched_triangle<'a>(&'a self, pass: &'a GeometryPass, id: u32) -> BatchedTriangle<'a> {
+        let s = self.set_up(pass, id);
+        let (draw, verts) = (s.draw, s.verts);
+        let material = &self.materials[draw.material];
+        let [position, normal, color] = s.vertex_planes();
+        let planes = if draw.mode == Mode::Gouraud {
+            let per_vertex = if s.t.back_facing() { &verts.gouraud_back } else { &verts.gouraud_front };
+            let g = per_vertex.as_ref().expect("gouraud results for the drawn side");
+            // A frame that is only the colour image (the draw keeps no positions then) reads the
+            // emitted term only in the sum, where a zero one adds nothing (see
+            // `GouraudPlanes::emitted`).
+            let emissive = material.emissive;
+            let emitted = (position.is_some() || emissive != Vec3::ZERO).then(|| s.plane(|_| emissive));
+            BatchedPlanes::Gouraud(GouraudTriangle {
+                divisor: s.divisor,
+                position: position.unwrap_or_default(),
+                normal: normal.unwrap_or_default(),
+                planes: GouraudPlanes {
+                    lit: [s.plane(|i| g[i].ambient), s.plane(|i| g[i].diffuse), s.plane(|i| g[i].specular)],
+                    emitted,
+                },
+                sign: s.sign(),
+            })
+        } else {
+            debug_assert!(self.mode_lit_per_pixel(draw.mode));
+            let flat = draw.mode == Mode::Flat || normal.is_none();
+            BatchedPlanes::Lit(LitTriangle {
+                divisor: s.divisor,
+                position: position.expect("per-pixel lit draws keep their view positions"),
+                normal: normal.unwrap_or_default(),
+                color: color.unwrap_or_default(),
+                sign: s.sign(),
+                // A draw without vertex normals is flat (its face data then made).
+                face_normal: flat.then(|| {
+                    if draw.mode == Mode::Flat {
+                        self.face_data(draw, verts, s.idx).normal
+                    } else {
+                        Vec3::ZERO
+                    }
+                }),
+                material_color: color.is_none().then_some(material.color),
+                orthographic: self.orthographic,
+            })
+        };
+        BatchedTriangle { origin: s.origin, material_index: draw.material, material, planes }
     }
 
+    /// Whether the pixels of a draw in `mode` need lighting per pixel.
     fn mode_lit_per_pixel(&self, mode: Mode) -> bool {
         match mode {
             Mode::Phong => true,
@@ -199,67 +285,40 @@ impl Prepared<'_> {
         }
     }
 
-    /// Whether the pixels of visible triangle `id` go through a [`LitBatch`] (its set-up is
-    /// then [`Self::lit_per_pixel`] or Gouraud), known without setting its shading up.
+    /// Whether the pixels of visible triangle `id` go through a [`LitBatch`] (lit per pixel, or
+    /// Gouraud: set up by [`Self::batched_triangle`]) rather than being finished where they are
+    /// found ([`Self::triangle_shader`]), known without setting its shading up.
     pub fn is_batched(&self, pass: &GeometryPass, id: u32) -> bool {
         let mode = self.draws[pass.triangles.get(id).draw as usize].mode;
         self.mode_lit_per_pixel(mode) || mode == Mode::Gouraud
     }
 
     /// Interpolates the lanes queued since the last gather ([`LitBatch::queue_run`]), all
-    /// pixels of the triangle `s` was set up for (which [`Self::lit_per_pixel`]), into the
-    /// batch's lanes. Branch-free per pixel, so the loop runs in SIMD lanes; each pixel gets
-    /// exactly the operations a one-pixel loop would give it.
-    pub fn gather_lit(&self, s: &TriangleShader, batch: &mut LitBatch) {
+    /// pixels of triangle `t`, into the batch's lanes (which are of `t.kind()`): the surface
+    /// points to light, or the Gouraud terms (`geometry`: also the position and normal, which
+    /// only the AOVs and float layers read). Branch-free per pixel, so the loops run in SIMD
+    /// lanes; each pixel gets exactly the operations a one-pixel loop would give it.
+    pub fn gather(&self, t: &BatchedTriangle, geometry: bool, batch: &mut LitBatch) {
         let lanes = batch.queued();
         if lanes.is_empty() {
             return;
         }
-        assert!(batch.kind == BatchKind::Lit, "the caller starts a lit batch");
-        let m = s.material;
-        let zero = Plane { c: Vec3::ZERO, dx: Vec3::ZERO, dy: Vec3::ZERO };
-        let triangle = LitTriangle {
-            divisor: s.divisor,
-            position: s.position.expect("per-pixel lit draws keep their view positions"),
-            normal: s.normal.unwrap_or(zero),
-            color: s.color.unwrap_or(zero),
-            sign: if s.back_facing { -1.0 } else { 1.0 },
-            face_normal: (s.draw.mode == Mode::Flat || s.normal.is_none()).then_some(s.face.normal),
-            material_color: s.color.is_none().then_some(m.color),
-            orthographic: self.orthographic,
-        };
-        interpolate_lit(&triangle, &batch.at, lanes.clone(), &mut batch.lanes, &mut batch.unfinished);
-        batch.fill_material(s.draw.material, m, lanes.start);
-        batch.gathered = lanes.end;
-    }
-
-    /// [`Self::gather_lit`] for a Gouraud triangle: its vertices' lit terms interpolated into
-    /// the lanes of `batch` ([`BatchKind::Gouraud`]). `geometry`: also the position and
-    /// normal, which only the AOVs and float layers read.
-    pub fn gather_gouraud(&self, s: &TriangleShader, geometry: bool, batch: &mut LitBatch) {
-        let lanes = batch.queued();
-        if lanes.is_empty() {
-            return;
-        }
-        assert!(batch.kind == BatchKind::Gouraud, "the caller starts a Gouraud batch");
-        let planes = *s.gouraud.as_ref().expect("gouraud planes for a gouraud draw");
-        // A draw keeps its view positions and normals exactly when something reads them.
-        debug_assert_eq!(geometry, s.position.is_some() && s.normal.is_some());
-        let triangle = GouraudTriangle {
-            divisor: s.divisor,
-            position: s.position.unwrap_or_default(),
-            normal: s.normal.unwrap_or_default(),
-            planes,
-            sign: if s.back_facing { -1.0 } else { 1.0 },
-        };
-        if geometry {
-            interpolate_gouraud(&triangle, &batch.at, lanes.clone(), &mut batch.lanes, &mut batch.emissive);
-            // The interpolated emitted term overwrote what `fill_material` left there.
-            batch.material_from = None;
-        } else {
-            // Only the colour image reads the lanes: their sums are all it needs.
-            sum_gouraud(&triangle, &batch.at, lanes.clone(), &mut batch.sum);
-            batch.summed = true;
+        assert!(batch.kind == t.kind(), "the caller starts a batch of the triangle's kind");
+        match &t.planes {
+            BatchedPlanes::Lit(triangle) => {
+                interpolate_lit(triangle, &batch.at, lanes.clone(), &mut batch.lanes, &mut batch.unfinished);
+                batch.fill_material(t.material_index, t.material, lanes.start);
+            }
+            BatchedPlanes::Gouraud(triangle) if geometry => {
+                interpolate_gouraud(triangle, &batch.at, lanes.clone(), &mut batch.lanes, &mut batch.emissive);
+                // The interpolated emitted term overwrote what `fill_material` left there.
+                batch.material_from = None;
+            }
+            BatchedPlanes::Gouraud(triangle) => {
+                // Only the colour image reads the lanes: their sums are all it needs.
+                sum_gouraud(triangle, &batch.at, lanes.clone(), &mut batch.sum);
+                batch.summed = true;
+            }
         }
         batch.gathered = lanes.end;
     }
@@ -274,11 +333,10 @@ impl Prepared<'_> {
         }
     }
 
-    /// Interpolates pixel (px, py) of the triangle `s` was set up for, when it is neither lit
-    /// per pixel nor Gouraud (those go through a [`LitBatch`]): unlit, or textbook flat (the
-    /// face's colour). The finished sample.
+    /// Interpolates pixel (px, py) of the triangle `s` was set up for (one that is not batched:
+    /// unlit, or textbook flat, the face's colour). The finished sample.
     pub fn unlit_sample(&self, s: &TriangleShader, px: u32, py: u32) -> Sample {
-        debug_assert!(!self.lit_per_pixel(s) && !s.is_gouraud());
+        debug_assert!(!self.mode_lit_per_pixel(s.draw.mode) && s.draw.mode != Mode::Gouraud);
         let x = (px - s.origin.0) as f32;
         let y = (py - s.origin.1) as f32;
         let inv = 1.0 / s.divisor.at(x, y);
@@ -736,14 +794,13 @@ impl LitBatch {
         self.material_from = Some((index, start));
     }
 
-    /// Queues the pixels `x0 .. x0 + count` of row `py`, all covered by the triangle `s` was
-    /// set up for; the batch must have room for them, and every lane queued since the last
-    /// gather must be of the same triangle.
-    pub fn queue_run(&mut self, s: &TriangleShader, x0: u32, py: u32, count: usize) {
+    /// Queues the pixels `x0 .. x0 + count` of row `py`, all covered by triangle `t`; the batch
+    /// must have room for them, and every lane queued since the last gather must be of `t`.
+    pub fn queue_run(&mut self, t: &BatchedTriangle, x0: u32, py: u32, count: usize) {
         let start = self.lanes.len;
         assert!(start + count <= BATCH, "the caller splits runs to fit the batch");
         // Whole numbers below 2¹⁶, so the float additions below are exact.
-        let (x, y) = ((x0 - s.origin.0) as f32, (py - s.origin.1) as f32);
+        let (x, y) = ((x0 - t.origin.0) as f32, (py - t.origin.1) as f32);
         // Whole chunks (fixed-size loops, a vector add and a few stores each); the lanes
         // written past the run are not queued, and the next run or nothing reads them.
         let mut c = 0;
