@@ -204,6 +204,12 @@ impl TileVisibility {
     pub fn rows(&self) -> impl Iterator<Item = &[u32]> {
         self.triangle.chunks_exact(self.stride).map(|row| &row[..self.width as usize])
     }
+
+    /// [`Self::rows`] with each row's padding to whole [`DEPTH_CHUNK`]s, which covers nothing
+    /// ([`NO_TRIANGLE`]).
+    pub fn padded_rows(&self) -> impl Iterator<Item = &[u32]> {
+        self.triangle.chunks_exact(self.stride)
+    }
 }
 
 crate::shading::lanes::simd_dispatch! {

@@ -147,24 +147,29 @@ fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// How many values at the start of `row` equal the first (`row` is not empty). Compares
-/// sixteen at a time into a bit mask (SIMD compares) and counts the mask's trailing zeros, so
-/// a short run costs one chunk, not a scalar loop over its values.
+/// Where runs of equal values start in `row`, as bits: bit `i` is set when `i` = 0 or
+/// `row[i] ≠ row[i − 1]`. `row` is at most 64 values, a whole number of 16: compared sixteen
+/// at a time with the same values one place back (SIMD compares), so a row costs a few
+/// vector operations however many runs it has, and each run then costs a bit scan.
 #[inline]
-fn run_length(row: &[u32]) -> usize {
-    let first = row[0];
-    let mut n = 0;
-    for chunk in row.chunks_exact(16) {
-        let mut differs = 0u32;
-        for (j, &t) in chunk.iter().enumerate() {
-            differs |= ((t != first) as u32) << j;
+fn run_starts(row: &[u32]) -> u64 {
+    const CHUNK: usize = 16;
+    assert!(row.len() <= 64 && row.len().is_multiple_of(CHUNK), "whole chunks of a tile row");
+    let mut starts = 1;
+    for (k, chunk) in row.chunks_exact(CHUNK).enumerate() {
+        let chunk: &[u32; CHUNK] = chunk.try_into().expect("a whole chunk");
+        // The values one place back; before the first, the first itself (bit 0 is set anyway).
+        let mut before = [row[0]; CHUNK];
+        let back = (k * CHUNK).max(1) - 1;
+        let from = if k == 0 { 1 } else { 0 };
+        before[from..].copy_from_slice(&row[back..back + CHUNK - from]);
+        let mut differs = 0u64;
+        for j in 0..CHUNK {
+            differs |= ((chunk[j] != before[j]) as u64) << j;
         }
-        if differs != 0 {
-            return n + differs.trailing_zeros() as usize;
-        }
-        n += 16;
+        starts |= differs << (k * CHUNK);
     }
-    n + row[n..].iter().take_while(|&&t| t == first).count()
+    starts
 }
 
 /// `dst.copy_from_slice(src)` for the bytes of a run (up to 255 of them, a batch's longest
@@ -417,13 +422,16 @@ impl<'s> Renderer<'s> {
         // Runs of pixels of one triangle (or of none) along each row. The background and the
         // pixels finished one by one are done here; the runs to batch are queued, to be
         // interpolated a triangle at a time.
-        for (py, row) in (rect[1]..).zip(vis.rows()) {
-            let mut x = 0;
-            while x < width {
+        // The tile's columns as bits (the rows are padded to whole chunks past them).
+        let columns = u64::MAX >> (64 - width);
+        for (py, row) in (rect[1]..).zip(vis.padded_rows()) {
+            let mut starts = run_starts(row) & columns;
+            while starts != 0 {
+                let x = starts.trailing_zeros() as usize;
+                starts &= starts - 1;
+                let run = if starts == 0 { width } else { starts.trailing_zeros() as usize } - x;
                 let id = row[x];
-                let run = run_length(&row[x..]);
                 let x0 = rect[0] + x as u32;
-                x += run;
                 if id == NO_TRIANGLE {
                     fill_background(band, (py - band.y0) as usize * stride + x0 as usize, run);
                     continue;
@@ -567,7 +575,7 @@ impl<'s> Renderer<'s> {
 
 #[cfg(test)]
 mod tests {
-    use super::{copy_short, group_by_position, run_length, QueuedRun};
+    use super::{copy_short, group_by_position, run_starts, QueuedRun};
 
     #[test]
     fn runs_are_grouped_by_position_in_position_order_keeping_their_order() {
@@ -591,11 +599,18 @@ mod tests {
     }
 
     #[test]
-    fn run_length_counts_the_leading_equal_values() {
-        for len in [1, 2, 15, 16, 17, 31, 32, 33, 64] {
-            for run in 1..=len {
-                let row: Vec<u32> = (0..len).map(|i| if i < run { 7 } else { 8 }).collect();
-                assert_eq!(run_length(&row), run, "run {run} of {len}");
+    fn run_starts_marks_where_each_run_of_equal_values_starts() {
+        let mut rng = crate::test_rng::Rng(0x5741_2751);
+        for len in [16, 32, 48, 64] {
+            for round in 0..500 {
+                // Runs of assorted lengths (longer in later rounds), values from a few.
+                let mut row = Vec::with_capacity(len);
+                while row.len() < len {
+                    let (value, run) = ((rng.next() * 4.0) as u32, 1 + (rng.next() * (round % 20) as f32) as usize);
+                    row.extend(std::iter::repeat_n(value, run.min(len - row.len())));
+                }
+                let expected = (0..len).fold(0u64, |m, i| m | ((i == 0 || row[i] != row[i - 1]) as u64) << i);
+                assert_eq!(run_starts(&row), expected, "{row:?}");
             }
         }
     }
