@@ -261,7 +261,8 @@ impl Prepared<'_> {
                 normal: normal.unwrap_or_default(),
                 color: color.unwrap_or_default(),
                 sign: s.sign(),
-                // A draw without vertex normals is flat (its face data then made).
+                // The face's normal for a flat draw (which keeps no vertex normals); the zero
+                // normal where a smooth one has none.
                 face_normal: flat.then(|| {
                     if draw.mode == Mode::Flat {
                         self.face_data(draw, verts, s.idx).normal
@@ -447,7 +448,7 @@ enum Finish {
 /// and normalises all of a batch's lanes at once: a triangle of a big mesh has one to a few
 /// pixels, too few for a vector of its own, and the divisions and square roots, done a lane at
 /// a time, were most of its interpolation.
-pub struct Unfinished {
+struct Unfinished {
     /// Bit `c`: lanes `c·FINISH_CHUNK ..` (a chunk) hold an unfinished lane.
     chunks: u32,
     /// `Σ λₖ/wₖ` at the lane's pixel.
