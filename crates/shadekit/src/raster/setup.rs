@@ -375,37 +375,39 @@ fn centre_count([x0, y0, x1, y1]: [i64; 4]) -> i64 {
     (x1 - x0 + 1) * (y1 - y0 + 1)
 }
 
-/// The centres of a box `w` pixels wide (index `w`, 1 to 4) holding at most
-/// [`SMALL_BOX_CENTRES`], in row order, as (column, row) offsets from its first: the first
-/// `count` are the box's.
-const SMALL_BOX_OFFSETS: [[(i64, i64); 4]; 5] = [
-    [(0, 0); 4],
-    [(0, 0), (0, 1), (0, 2), (0, 3)],
-    [(0, 0), (1, 0), (0, 1), (1, 1)],
-    [(0, 0), (1, 0), (2, 0), (0, 1)],
-    [(0, 0), (1, 0), (2, 0), (3, 0)],
-];
-const _: () = assert!(SMALL_BOX_CENTRES == 4);
-
 impl RasterTriangle {
     /// Whether the triangle covers the centre of a pixel of `bounds` (inclusive, at most
     /// [`SMALL_BOX_CENTRES`] centres): all three edge functions there at least their fill-rule
-    /// bias, the tile rasterizer's test. Branch-free over the four candidates, the edge
-    /// functions stepped from the first centre (exact: they are affine in whole numbers).
+    /// bias, the tile rasterizer's test. Branch-free over four candidate centres, one loop per
+    /// box width so that the candidates' offsets are constants.
     fn covers_a_centre(&self, [x0, y0, x1, y1]: [i64; 4]) -> bool {
-        let (width, count) = (x1 - x0 + 1, centre_count([x0, y0, x1, y1]));
+        let count = centre_count([x0, y0, x1, y1]);
         debug_assert!((1..=SMALL_BOX_CENTRES).contains(&count));
-        let (cx, cy) = (x0 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2, y0 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2);
-        let edges: [(i64, i64, i64, i64); 3] = std::array::from_fn(|k| {
-            let (step_x, step_y) = self.edge_step(k);
-            (self.edge(k, cx, cy), step_x, step_y, self.edge_bias(k))
-        });
-        let mut covered = false;
-        for (m, &(i, j)) in SMALL_BOX_OFFSETS[width as usize].iter().enumerate() {
-            let inside = edges.iter().fold(true, |all, &(e, sx, sy, bias)| all & (e + i * sx + j * sy >= bias));
-            covered |= inside & ((m as i64) < count);
+        match x1 - x0 + 1 {
+            1 => self.covers_a_candidate::<1>(x0, y0, count),
+            2 => self.covers_a_candidate::<2>(x0, y0, count),
+            3 => self.covers_a_candidate::<3>(x0, y0, count),
+            _ => self.covers_a_candidate::<4>(x0, y0, count),
         }
-        covered
+    }
+
+    /// [`Self::covers_a_centre`] for a box `W` pixels wide from pixel (x0, y0): its first
+    /// `count` centres in row order are `W` to a row, candidate `m` at `(m mod W, m div W)`
+    /// pixels from the first (the edge functions stepped from the first centre: exact, they are
+    /// affine in whole numbers; by constants 0 to 3, so with additions, not multiplications).
+    #[inline(always)]
+    fn covers_a_candidate<const W: usize>(&self, x0: i64, y0: i64, count: i64) -> bool {
+        const { assert!(W >= 1 && W as i64 <= SMALL_BOX_CENTRES && SMALL_BOX_CENTRES == 4) };
+        let (cx, cy) = (x0 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2, y0 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2);
+        let mut inside = [true; 4];
+        for k in 0..3 {
+            let (e, (step_x, step_y), bias) = (self.edge(k, cx, cy), self.edge_step(k), self.edge_bias(k));
+            for (m, inside) in inside.iter_mut().enumerate() {
+                let (i, j) = ((m % W) as i64, (m / W) as i64);
+                *inside &= e + i * step_x + j * step_y >= bias;
+            }
+        }
+        (0..4).fold(false, |covered, m| covered | (inside[m] & ((m as i64) < count)))
     }
 }
 
