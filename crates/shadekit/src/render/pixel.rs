@@ -388,16 +388,10 @@ simd_dispatch! {
         // The common cases (the material colour, a perspective camera) without the work of
         // the others; for a few lanes, with the divisions and square roots left to `finish_lit`.
         let defer = lanes.len() < DEFER_BELOW;
-        let finish = |u: &mut Unfinished, f: Finish| {
-            u.finish[lanes.clone()].fill(if defer { f } else { Finish::Done } as u8);
-            if defer {
-                u.mark(lanes.clone());
-            }
-        };
         match (t.face_normal, t.material_color, t.orthographic) {
             (None, Some(color), false) => {
                 b.base_color.fill(lanes.clone(), color);
-                finish(u, Finish::Smooth);
+                u.note(lanes.clone(), if defer { Finish::Smooth } else { Finish::Done });
                 if defer {
                     u.sign[lanes.clone()].fill(t.sign);
                     interpolate::<SMOOTH, true>(t, at, lanes, b, u);
@@ -408,7 +402,7 @@ simd_dispatch! {
             (Some(face), Some(color), false) => {
                 b.base_color.fill(lanes.clone(), color);
                 b.normal.fill(lanes.clone(), face);
-                finish(u, Finish::Flat);
+                u.note(lanes.clone(), if defer { Finish::Flat } else { Finish::Done });
                 if defer {
                     interpolate::<FLAT, true>(t, at, lanes, b, u);
                 } else {
@@ -416,7 +410,7 @@ simd_dispatch! {
                 }
             }
             _ => {
-                u.finish[lanes.clone()].fill(Finish::Done as u8);
+                u.note(lanes.clone(), Finish::Done);
                 interpolate::<ANY, false>(t, at, lanes, b, u);
             }
         }
@@ -466,10 +460,14 @@ impl Default for Unfinished {
 }
 
 impl Unfinished {
-    /// Notes that `lanes` are unfinished.
-    fn mark(&mut self, lanes: std::ops::Range<usize>) {
-        let (first, last) = (lanes.start / FINISH_CHUNK, (lanes.end - 1) / FINISH_CHUNK);
-        self.chunks |= (u32::MAX >> (31 - last)) & (u32::MAX << first);
+    /// Notes what is left to do to `lanes` (not empty).
+    #[inline(always)]
+    fn note(&mut self, lanes: std::ops::Range<usize>, finish: Finish) {
+        self.finish[lanes.clone()].fill(finish as u8);
+        if !matches!(finish, Finish::Done) {
+            let (first, last) = (lanes.start / FINISH_CHUNK, (lanes.end - 1) / FINISH_CHUNK);
+            self.chunks |= (u32::MAX >> (31 - last)) & (u32::MAX << first);
+        }
     }
 }
 
