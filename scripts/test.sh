@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test of the project: formatting, lints, the Rust workspace (unit, integration, golden
-# images, CLI), the parity harness's own tests, and the three.js parity suite.
+# images, CLI), the parity harness's own tests, the bench harness's own tests, and the three.js
+# parity suite.
 # .ci/run runs exactly this. Missing test dependencies are installed first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -9,4 +10,5 @@ cargo fmt --all --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
 cargo test --workspace --locked
 (cd parity && node --test test/)
+python3 -m unittest discover -s bench/lib -p 'test_*.py'   # bench/run's own logic (no peers needed)
 parity/run

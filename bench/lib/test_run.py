@@ -1,0 +1,131 @@
+"""Tests of bench/run's own logic: its options, its ratios and the tables it writes.
+
+They need no peer and no shadekit binary (the measuring itself is exercised by running the
+benchmark). Run with `python3 -m unittest discover -s bench/lib -p 'test_*.py'`, as
+scripts/test.sh does.
+"""
+
+import contextlib
+import io
+import unittest
+
+import run
+
+
+class Options(unittest.TestCase):
+    def test_the_default_run_is_the_full_canonical_one(self):
+        a = run.parse_args([])
+        self.assertTrue(a.canonical)
+        self.assertEqual((a.frames, a.warmup, a.warmup_ms), (20, 3, 500))
+        self.assertEqual(a.sizes, [(512, 512), (1920, 1080), (3840, 2160)])
+        self.assertEqual(a.renderers, run.RENDERERS)
+
+    def test_a_quick_or_filtered_run_is_not_canonical(self):
+        quick = run.parse_args(["--quick"])
+        self.assertFalse(quick.canonical)
+        self.assertEqual((quick.frames, quick.warmup, quick.warmup_ms), (5, 1, 200))
+        self.assertEqual(quick.sizes, [(512, 512), (1920, 1080)])
+        for argv in (["--scenes", "bunny"], ["--sizes", "512"], ["--renderers", "shadekit"], ["--frames", "10"],
+                     ["--warmup-ms", "0"]):
+            self.assertFalse(run.parse_args(argv).canonical, argv)
+
+    def test_sizes_by_name_alias_or_width_by_height(self):
+        a = run.parse_args(["--sizes", "4k, 1080p,640x480"])
+        self.assertEqual(a.sizes, [(3840, 2160), (1920, 1080), (640, 480)])
+
+    def test_renderers_keep_the_harness_order_whatever_order_they_are_given_in(self):
+        a = run.parse_args(["--renderers", "threejs,shadekit"])
+        self.assertEqual(a.renderers, ["shadekit", "threejs"])
+
+    def test_bad_options_are_refused_with_status_2(self):
+        for argv in (["--sizes", "big"], ["--renderers", "swiftshader"], ["--frames", "0"], ["--warmup", "-1"]):
+            with contextlib.redirect_stderr(io.StringIO()) as err, self.assertRaises(SystemExit) as refused:
+                run.parse_args(argv)
+            self.assertEqual(refused.exception.code, 2, argv)
+            self.assertIn("bench/run: error:", err.getvalue(), argv)
+
+
+def frame(ms, **extra):
+    return {"median_ms": ms, **extra}
+
+
+class Ratios(unittest.TestCase):
+    def test_a_ratio_is_the_peers_time_over_shadekits(self):
+        self.assertAlmostEqual(run.ratio(frame(30.0), frame(10.0)), 3.0)
+        self.assertEqual(run.fmt_ratio(run.ratio(frame(30.0), frame(10.0))), "3.00×")
+
+    def test_no_ratio_without_both_times(self):
+        for a, b in ((None, frame(1.0)), (frame(1.0), None), ({"error": "x"}, frame(1.0)), (frame(1.0), frame(0.0))):
+            self.assertIsNone(run.ratio(a, b))
+        self.assertEqual(run.fmt_ratio(None), "—")
+
+    def test_times_and_triangle_counts_are_written_to_three_figures(self):
+        self.assertEqual(run.fmt_ms(frame(5.164)), "5.16")
+        self.assertEqual(run.fmt_ms(frame(38.71)), "38.7")
+        self.assertEqual(run.fmt_ms({"error": "boom"}), "error")
+        self.assertEqual(run.fmt_ms(None), "—")
+        self.assertEqual(run.fmt_tris(3674), "3.7 k")
+        self.assertEqual(run.fmt_tris(2_048_000), "2.05 M")
+        self.assertEqual(run.fmt_tris(80), "80")
+
+
+def results():
+    """A run's results as `main` assembles them, for two cases."""
+    mib = run.MIB
+    phong = {
+        "scene": "bunny", "width": 1920, "height": 1080, "triangles": 3674, "shading": "phong",
+        "vertex_bytes": mib, "frame_bytes": 2 * mib, "budget_bytes": 5 * mib,
+        "shadekit": frame(5.0, threads=2, peak_rss_bytes=6 * mib, prepare_ms=2.0),
+        "shadekit-1": frame(9.5),
+        "llvmpipe": frame(15.0, upload_ms=1.0, first_frame_ms=30.0),
+        "threejs": frame(30.0, fetch_ms=10.0, parse_ms=5.0, first_frame_ms=80.0),
+    }
+    gouraud = {
+        "scene": "bunny-gouraud", "width": 512, "height": 512, "triangles": 3674, "shading": "gouraud",
+        "vertex_bytes": mib, "frame_bytes": mib, "budget_bytes": 4 * mib,
+        # Over the budget once the process's own memory is taken off.
+        "shadekit": frame(1.0, threads=2, peak_rss_bytes=7 * mib, prepare_ms=1.5),
+        "shadekit-1": frame(1.8),
+        "llvmpipe": {"error": "context lost"},
+    }
+    return {
+        "shadekit_baseline_rss_bytes": 2 * mib,
+        "settings": {"frames": 20, "warmup": 3, "warmup_ms": 500, "renderers": run.RENDERERS, "quick": False},
+        "cases": [phong, gouraud],
+        "cli": {"command": "shadekit render …", "runs": 20, "median_ms": 8.3, "min_ms": 7.9, "max_ms": 10.6},
+        "notes": ["a note"],
+    }
+
+
+class Tables(unittest.TestCase):
+    def setUp(self):
+        self.md = run.tables(results()).splitlines()
+
+    def row(self, first_cells):
+        rows = [line for line in self.md if line.startswith(first_cells)]
+        self.assertEqual(len(rows), 2, f"{first_cells}: a timing row and a memory row")
+        return [c.strip() for c in rows[0].split("|")[1:-1]], [c.strip() for c in rows[1].split("|")[1:-1]]
+
+    def test_a_case_row_has_each_renderers_time_and_the_ratios_to_shadekit(self):
+        timing, memory = self.row("| bunny | 1920×1080 |")
+        self.assertEqual(timing, ["bunny", "1920×1080", "3.7 k", "5.00", "9.50", "15.0", "30.0", "3.00×", "6.00×", "1.90×"])
+        # Net of the process's own 2 MiB: 4 MiB, within the 5 MiB budget.
+        self.assertEqual(memory[5:10], ["6.0 (4.0)", "yes", "2.0", "1.0 + 30.0", "15.0 + 80.0"])
+
+    def test_gouraud_has_no_threejs_time_and_an_error_is_reported(self):
+        timing, memory = self.row("| bunny-gouraud | 512×512 |")
+        self.assertEqual(timing[5:9], ["error", "n/a¹", "—", "—"])
+        self.assertEqual(timing[9], "1.80×")
+        # 7 − 2 = 5 MiB net against a 4 MiB budget.
+        self.assertEqual(memory[5:7], ["7.0 (5.0)", "**no**"])
+        self.assertIn("- bunny-gouraud 512x512 llvmpipe: context lost", self.md)
+
+    def test_the_cli_time_and_the_notes_follow_the_tables(self):
+        text = "\n".join(self.md)
+        self.assertIn("median 8.3 ms (min 7.9, max 10.6) over 20 runs", text)
+        self.assertIn("shadekit = all threads (2)", text)
+        self.assertEqual(self.md[-1], "- a note")
+
+
+if __name__ == "__main__":
+    unittest.main()
