@@ -419,11 +419,12 @@ simd_dispatch! {
 
 /// A triangle's lanes in a gather are finished by [`finish_lit`] when they are fewer than this
 /// (a vector's worth and more are finished where they are interpolated, in whole vectors).
-const DEFER_BELOW: usize = FINISH_CHUNK;
+const DEFER_BELOW: usize = VECTOR_LANES;
 
-/// Lanes [`finish_lit`] takes at a time: an AVX2 vector of f32.
-const FINISH_CHUNK: usize = 8;
-const _: () = assert!(BATCH.is_multiple_of(FINISH_CHUNK) && BATCH / FINISH_CHUNK <= 32);
+/// Lanes of an AVX2 vector of f32: the chunk [`finish_lit`] takes at a time, and the width a
+/// triangle's lanes are interpolated in when they fill one.
+const VECTOR_LANES: usize = 8;
+const _: () = assert!(BATCH.is_multiple_of(VECTOR_LANES) && BATCH / VECTOR_LANES <= 32);
 
 /// What [`finish_lit`] still does to a lane of a lit batch.
 #[repr(u8)]
@@ -443,7 +444,7 @@ enum Finish {
 /// pixels, too few for a vector of its own, and the divisions and square roots, done a lane at
 /// a time, were most of its interpolation.
 struct Unfinished {
-    /// Bit `c`: lanes `c·FINISH_CHUNK ..` (a chunk) hold an unfinished lane.
+    /// Bit `c`: lanes `c·VECTOR_LANES ..` (a chunk) hold an unfinished lane.
     chunks: u32,
     /// `Σ λₖ/wₖ` at the lane's pixel.
     divisor: [f32; BATCH],
@@ -465,7 +466,7 @@ impl Unfinished {
     fn note(&mut self, lanes: std::ops::Range<usize>, finish: Finish) {
         self.finish[lanes.clone()].fill(finish as u8);
         if !matches!(finish, Finish::Done) {
-            let (first, last) = (lanes.start / FINISH_CHUNK, (lanes.end - 1) / FINISH_CHUNK);
+            let (first, last) = (lanes.start / VECTOR_LANES, (lanes.end - 1) / VECTOR_LANES);
             self.chunks |= (u32::MAX >> (31 - last)) & (u32::MAX << first);
         }
     }
@@ -479,18 +480,18 @@ simd_dispatch! {
     fn finish_lit(u: &mut Unfinished, b: &mut Lanes<BATCH>) {
         let mut chunks = std::mem::take(&mut u.chunks);
         while chunks != 0 {
-            let c = chunks.trailing_zeros() as usize * FINISH_CHUNK;
+            let c = chunks.trailing_zeros() as usize * VECTOR_LANES;
             chunks &= chunks - 1;
             finish_chunk(u, b, c);
         }
     }
 }
 
-/// [`finish_lit`]'s work on lanes `c .. c + FINISH_CHUNK`: branch-free, so one vector's worth.
+/// [`finish_lit`]'s work on lanes `c .. c + VECTOR_LANES`: branch-free, so one vector's worth.
 #[inline(always)]
 fn finish_chunk(u: &Unfinished, b: &mut Lanes<BATCH>, c: usize) {
-    assert!(c + FINISH_CHUNK <= BATCH, "a chunk within the batch");
-    for k in c..c + FINISH_CHUNK {
+    assert!(c + VECTOR_LANES <= BATCH, "a chunk within the batch");
+    for k in c..c + VECTOR_LANES {
         let (finish, position, normal) = (u.finish[k], b.position.get(k), b.normal.get(k));
         let p = position * (1.0 / u.divisor[k]);
         let done = finish == Finish::Done as u8;
@@ -537,13 +538,13 @@ fn interpolate<const CASE: u8, const DEFER: bool>(
         }
         return;
     }
-    if n >= FINISH_CHUNK {
+    if n >= VECTOR_LANES {
         // Whole vectors, the last one ending with the lanes (overlapping the one before: its
         // lanes are computed twice, to the same values), so no lane goes to a scalar loop.
-        for i in 0..n.div_ceil(FINISH_CHUNK) {
-            let first = start + (i * FINISH_CHUNK).min(n - FINISH_CHUNK);
-            assert!(first + FINISH_CHUNK <= BATCH);
-            for k in first..first + FINISH_CHUNK {
+        for i in 0..n.div_ceil(VECTOR_LANES) {
+            let first = start + (i * VECTOR_LANES).min(n - VECTOR_LANES);
+            assert!(first + VECTOR_LANES <= BATCH);
+            for k in first..first + VECTOR_LANES {
                 interpolate_lane::<CASE>(run, at, k, b);
             }
         }
@@ -648,12 +649,12 @@ fn sum_gouraud_lanes<const EMITTED: bool>(
 ) {
     let (start, n) = (lanes.start, lanes.len());
     assert!(start + n <= BATCH, "lanes within the batch");
-    if n >= FINISH_CHUNK {
+    if n >= VECTOR_LANES {
         // Whole vectors, as in `interpolate`.
-        for i in 0..n.div_ceil(FINISH_CHUNK) {
-            let first = start + (i * FINISH_CHUNK).min(n - FINISH_CHUNK);
-            assert!(first + FINISH_CHUNK <= BATCH);
-            for k in first..first + FINISH_CHUNK {
+        for i in 0..n.div_ceil(VECTOR_LANES) {
+            let first = start + (i * VECTOR_LANES).min(n - VECTOR_LANES);
+            assert!(first + VECTOR_LANES <= BATCH);
+            for k in first..first + VECTOR_LANES {
                 sum_gouraud_lane::<EMITTED>(run, &te, at, k, sum);
             }
         }
@@ -891,10 +892,23 @@ mod tests {
         }
     }
 
-    /// A plane whose coefficients are [`value`]s.
+    /// A vector of [`value`]s.
+    fn vector(rng: &mut Rng) -> Vec3 {
+        Vec3::new(value(rng), value(rng), value(rng))
+    }
+
+    /// A plane whose coefficients are [`vector`]s.
     fn plane(rng: &mut Rng) -> Plane<Vec3> {
-        let mut vec = || Vec3::new(value(rng), value(rng), value(rng));
-        Plane { c: vec(), dx: vec(), dy: vec() }
+        Plane { c: vector(rng), dx: vector(rng), dy: vector(rng) }
+    }
+
+    /// A batch's lanes at random pixels of a tile.
+    fn pixel_coords(rng: &mut Rng) -> PixelCoords {
+        let mut at = PixelCoords { x: [0.0; BATCH + QUEUE_CHUNK], y: [0.0; BATCH + QUEUE_CHUNK] };
+        for k in 0..BATCH {
+            (at.x[k], at.y[k]) = ((rng.next() * 64.0).floor(), (rng.next() * 64.0).floor());
+        }
+        at
     }
 
     /// Whatever path a lane takes — finished where it is interpolated, in whole vectors or one
@@ -902,17 +916,13 @@ mod tests {
     #[test]
     fn lit_lanes_get_the_general_loops_bits_on_every_path() {
         let mut rng = Rng(0x11F1_7A5E);
-        let mut at = PixelCoords { x: [0.0; BATCH + QUEUE_CHUNK], y: [0.0; BATCH + QUEUE_CHUNK] };
-        for k in 0..BATCH {
-            (at.x[k], at.y[k]) = ((rng.next() * 64.0).floor(), (rng.next() * 64.0).floor());
-        }
+        let at = pixel_coords(&mut rng);
         let bits = |s: &Soa3<BATCH>, k: usize| s.get(k).to_array().map(f32::to_bits);
         let (mut b, mut u) = (Lanes::<BATCH>::default(), Unfinished::default());
         let mut checked = 0;
         for round in 0..300 {
             let flat = round % 3 == 0;
-            let vec = |rng: &mut Rng| Vec3::new(value(rng), value(rng), value(rng));
-            let (face, material) = (vec(&mut rng), vec(&mut rng));
+            let (face, material) = (vector(&mut rng), vector(&mut rng));
             let t = LitTriangle {
                 // A divisor that stays positive over the tile, as a triangle's does.
                 divisor: Plane { c: 0.5 + rng.next(), dx: rng.next() * 1e-3, dy: rng.next() * 1e-3 },
@@ -951,10 +961,7 @@ mod tests {
     #[test]
     fn a_gouraud_lanes_sum_is_the_sum_of_its_interpolated_terms_bit_for_bit() {
         let mut rng = Rng(0x5EED_0F6A);
-        let mut at = PixelCoords { x: [0.0; BATCH + QUEUE_CHUNK], y: [0.0; BATCH + QUEUE_CHUNK] };
-        for k in 0..BATCH {
-            (at.x[k], at.y[k]) = ((rng.next() * 64.0).floor(), (rng.next() * 64.0).floor());
-        }
+        let at = pixel_coords(&mut rng);
         for round in 0..200 {
             let zero = Plane { c: Vec3::ZERO, dx: Vec3::ZERO, dy: Vec3::ZERO };
             let emitted = round % 2 == 0;
