@@ -23,13 +23,14 @@ pub enum Cull {
 
 /// A triangle ready for the tile rasterizer.
 ///
-/// Kept to one cache line (64 bytes): a frame holds one per visible piece of every mesh. What
-/// is cheap to recompute is not stored (the area and the pixel bounds come from the vertices),
+/// Within one cache line (64 bytes): a frame holds one per visible piece of every mesh. What
+/// is cheap to recompute is not stored: the area and the pixel bounds come from the vertices,
 /// the two flags share a word with the triangle number, and the barycentric coordinates of the
-/// corners in the original triangle are stored only for pieces of clipped triangles; an
-/// unclipped triangle's corners are the original vertices, possibly with the last two swapped
-/// (see [`RasterTriangle::bary`]).
-#[derive(Clone, Debug, PartialEq)]
+/// corners in the original triangle are the original vertices (possibly with the last two
+/// swapped), or for a piece of a clipped triangle, found again by clipping the original (see
+/// [`RasterTriangle::bary`]). Nothing is owned, so a frame's triangles are plain data:
+/// emptying their chunks for the next frame costs nothing per triangle.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RasterTriangle {
     /// Vertex positions, fixed point (1/256 px), y down; ordered for positive area.
     pub x: [i32; 3],
@@ -38,19 +39,20 @@ pub struct RasterTriangle {
     pub z: [f32; 3],
     /// 1 / w_clip of each vertex (perspective correction).
     pub inv_w: [f32; 3],
-    /// Barycentric coordinates of each vertex in the original triangle, for a piece of a
-    /// clipped triangle.
-    clipped_bary: Option<Box<[Vec3; 3]>>,
     /// Draw index.
     pub draw: u32,
     /// The triangle's number within the draw, with [`BACK_FACING`] and [`SWAPPED`] in the top
     /// bits.
     triangle_and_flags: u32,
+    /// 0 for a triangle that was not clipped; for a piece of a clipped one, its place `i` in
+    /// the fan of the clipped polygon (corners 0, i and i + 1 of the polygon).
+    piece: u8,
 }
 
 /// The original triangle was back-facing (counts after a mirror flip).
 const BACK_FACING: u32 = 1 << 31;
-/// Unclipped, with the original's second and third vertices swapped (for positive area).
+/// The second and third corners swapped (for positive area): of the original triangle, or of
+/// the clipped polygon's fan piece.
 const SWAPPED: u32 = 1 << 30;
 const TRIANGLE_MASK: u32 = SWAPPED - 1;
 /// The largest triangle number a raster triangle can carry.
@@ -75,7 +77,7 @@ impl RasterTriangle {
     /// need exact coordinates).
     #[cfg(test)]
     pub fn at_corners(x: [i32; 3], y: [i32; 3]) -> RasterTriangle {
-        RasterTriangle { x, y, z: [0.0; 3], inv_w: [1.0; 3], clipped_bary: None, draw: 0, triangle_and_flags: 0 }
+        RasterTriangle { x, y, z: [0.0; 3], inv_w: [1.0; 3], draw: 0, triangle_and_flags: 0, piece: 0 }
     }
 
     /// Twice the signed area in fixed-point units squared; always > 0.
@@ -93,13 +95,21 @@ impl RasterTriangle {
         [x0.max(0) as u32, y0.max(0) as u32, x1 as u32, y1 as u32]
     }
 
-    /// Barycentric coordinates of each vertex in the original (unclipped) triangle.
+    /// Barycentric coordinates of each corner in the original (unclipped) triangle.
+    /// `original`: the original triangle in clip space, as set-up was given it, which a piece
+    /// of a clipped triangle is clipped again from (the same arithmetic, so the same values
+    /// set-up had; clipped pieces are few, and storing their coordinates would make every
+    /// triangle own memory).
     #[inline]
-    pub fn bary(&self) -> [Vec3; 3] {
-        match &self.clipped_bary {
-            Some(b) => **b,
-            None if self.triangle_and_flags & SWAPPED != 0 => [Vec3::X, Vec3::Z, Vec3::Y],
-            None => [Vec3::X, Vec3::Y, Vec3::Z],
+    pub fn bary(&self, original: impl FnOnce() -> [Vec4; 3]) -> [Vec3; 3] {
+        let [a, b, c] = match self.piece {
+            0 => [Vec3::X, Vec3::Y, Vec3::Z],
+            piece => fan_piece_bary(original(), piece as usize),
+        };
+        if self.triangle_and_flags & SWAPPED != 0 {
+            [a, c, b]
+        } else {
+            [a, b, c]
         }
     }
 
@@ -159,7 +169,6 @@ struct ScreenVertex {
     y: i32,
     z: f32,
     inv_w: f32,
-    bary: Vec3,
 }
 
 /// A mesh vertex projected once for all its triangles (see [`project_vertex`]): 16 bytes, one
@@ -210,7 +219,7 @@ pub fn project_vertex_xyzw(clip: [f32; 4], viewport: &Viewport) -> ProjectedVert
 impl Viewport {
     fn project(&self, v: &ClipVertex) -> ScreenVertex {
         let (x, y, z, inv_w) = self.project_point(v.position.to_array());
-        ScreenVertex { x, y, z, inv_w, bary: v.bary }
+        ScreenVertex { x, y, z, inv_w }
     }
 
     /// Fixed-point x and y, window depth and `1/w` of a clip-space point.
@@ -269,13 +278,8 @@ pub fn setup_projected(v: [&ProjectedVertex; 3], d: &DrawSetup, triangle: u32, o
     // Positive area: the last two vertices swapped where it is negative.
     let swapped = area < 0;
     let v = if swapped { [v[0], v[2], v[1]] } else { v };
-    let corners = Corners {
-        x: v.map(|p| p.x),
-        y: v.map(|p| p.y),
-        z: v.map(|p| p.z),
-        inv_w: v.map(|p| p.inv_w),
-        clipped_bary: None,
-    };
+    let corners =
+        Corners { x: v.map(|p| p.x), y: v.map(|p| p.y), z: v.map(|p| p.z), inv_w: v.map(|p| p.inv_w), piece: 0 };
     push_covering(corners, d, back_facing, swapped, triangle, out);
 }
 
@@ -297,11 +301,12 @@ struct Corners {
     y: [i32; 3],
     z: [f32; 3],
     inv_w: [f32; 3],
-    clipped_bary: Option<Box<[Vec3; 3]>>,
+    /// See [`RasterTriangle::piece`].
+    piece: u8,
 }
 
 /// Appends the raster triangle of `c` to `out` unless it covers no pixel centre of the image.
-/// `swapped`: an unclipped triangle's last two vertices were swapped.
+/// `swapped`: the last two corners were swapped.
 #[inline(always)]
 fn push_covering(
     c: Corners,
@@ -319,9 +324,9 @@ fn push_covering(
         y: c.y,
         z: c.z,
         inv_w: c.inv_w,
-        clipped_bary: c.clipped_bary,
         draw: d.draw,
         triangle_and_flags: triangle | flags,
+        piece: c.piece,
     };
     // A triangle smaller than a few pixels often covers no pixel centre at all (most of a
     // million-triangle mesh seen small): testing its few candidates here keeps it out of the
@@ -354,7 +359,8 @@ fn setup_polygon(sv: &[ScreenVertex], d: &DrawSetup, triangle: u32, out: &mut Ve
         if area == 0 || (area > 0) != (total > 0) {
             continue;
         }
-        if area < 0 {
+        let swapped = area < 0;
+        if swapped {
             std::mem::swap(&mut b, &mut c);
         }
         let corners = Corners {
@@ -362,9 +368,23 @@ fn setup_polygon(sv: &[ScreenVertex], d: &DrawSetup, triangle: u32, out: &mut Ve
             y: [a.y, b.y, c.y],
             z: [a.z, b.z, c.z],
             inv_w: [a.inv_w, b.inv_w, c.inv_w],
-            clipped_bary: Some(Box::new([a.bary, b.bary, c.bary])),
+            piece: i as u8,
         };
-        push_covering(corners, d, back_facing, false, triangle, out);
+        push_covering(corners, d, back_facing, swapped, triangle, out);
+    }
+}
+
+/// The barycentric coordinates in the original triangle of corners 0, `piece` and
+/// `piece + 1` of the polygon clipping gives it: a fan piece's corners before any swap.
+#[cold]
+#[inline(never)]
+fn fan_piece_bary(original: [Vec4; 3], piece: usize) -> [Vec3; 3] {
+    match clip_triangle(original) {
+        Clipped::Polygon(p) if piece + 1 < p.len => {
+            [p.vertices[0].bary, p.vertices[piece].bary, p.vertices[piece + 1].bary]
+        }
+        // Set-up made the piece from this very polygon.
+        _ => unreachable!("a clipped triangle's piece {piece} is not in its polygon"),
     }
 }
 
@@ -464,6 +484,46 @@ mod tests {
         assert!(out.is_empty());
         setup_triangle(ccw, &d(Cull::Front, true), 0, &mut out);
         assert_eq!(out.len(), 1, "a mirrored draw flips the winding");
+    }
+
+    /// Each raster triangle's barycentric coordinates place its corners in the original
+    /// triangle: interpolating the original's clip-space corners with them and projecting gives
+    /// the corners set-up stored, for pieces of clipped triangles (either winding, so swapped
+    /// fan pieces too) and for whole ones.
+    #[test]
+    fn barycentrics_locate_each_corner_in_the_original_triangle() {
+        let vp = Viewport { width: 64, height: 48 };
+        let d = DrawSetup { viewport: &vp, cull: Cull::None, mirrored: false, draw: 0 };
+        let mut rng = crate::test_rng::Rng(0xC11B);
+        let (mut pieces, mut swapped_pieces, mut whole) = (0, 0, 0);
+        for n in 0..400 {
+            // Corners in front of and behind the near plane (z = −w) and past the guard band,
+            // or every other triangle, within the clip volume.
+            let spread = if n % 2 == 0 { [24.0, 3.0] } else { [1.5, 1.0] };
+            let mut v = || {
+                let w = 0.5 + rng.next() * 2.0;
+                let mut r = |s: f32| (rng.next() - 0.5) * s * w;
+                Vec4::new(r(spread[0]), r(spread[0]), r(spread[1]), w)
+            };
+            let clip = [v(), v(), v()];
+            let mut out = Vec::new();
+            setup_triangle(clip, &d, n, &mut out);
+            for t in &out {
+                let bary = t.bary(|| clip);
+                for (k, b) in bary.iter().enumerate() {
+                    let p = clip[0] * b.x + clip[1] * b.y + clip[2] * b.z;
+                    let (x, y, _, _) = vp.project_point(p.to_array());
+                    let near = |a: i32, b: i32| (a - b).abs() <= 2;
+                    assert!(near(x, t.x[k]) && near(y, t.y[k]), "corner {k} of piece {} of triangle {n}", t.piece);
+                }
+                match (t.piece, t.triangle_and_flags & SWAPPED != 0) {
+                    (0, _) => whole += 1,
+                    (_, false) => pieces += 1,
+                    (_, true) => swapped_pieces += 1,
+                }
+            }
+        }
+        assert!(pieces > 50 && swapped_pieces > 50 && whole > 100, "{pieces} + {swapped_pieces} pieces, {whole} whole");
     }
 
     #[test]

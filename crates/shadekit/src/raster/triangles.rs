@@ -8,7 +8,6 @@
 //! benchmarks.
 
 use super::setup::RasterTriangle;
-use rayon::prelude::*;
 
 /// Triangles addressed by `u32` ids that increase in submission order.
 pub trait TriangleList {
@@ -78,7 +77,8 @@ impl Chunked {
     /// The chunks back, emptied but with their allocations, for the next frame's set-up.
     pub fn into_empty_chunks(self) -> Vec<Vec<RasterTriangle>> {
         let mut chunks = self.chunks;
-        chunks.par_iter_mut().for_each(Vec::clear);
+        // Plain data (nothing to drop): each clear is constant time.
+        chunks.iter_mut().for_each(Vec::clear);
         chunks
     }
 
@@ -116,7 +116,7 @@ mod tests {
         let viewport = Viewport { width: 8, height: 8 };
         let d = DrawSetup { viewport: &viewport, cull: Cull::None, mirrored: false, draw: 0 };
         setup_triangle([v(-0.5, -0.5), v(0.5, -0.5), v(0.0, 0.5)], &d, n, &mut out);
-        out[0].clone()
+        out[0]
     }
 
     #[test]

@@ -103,7 +103,7 @@ impl Prepared<'_> {
         }
     }
 
-    fn vertex_transform(&self, draw: &Draw) -> VertexTransform {
+    pub(super) fn vertex_transform(&self, draw: &Draw) -> VertexTransform {
         VertexTransform::new(&draw.model_view, &self.projection, &draw.normal_matrix)
     }
 
@@ -252,7 +252,8 @@ impl Prepared<'_> {
             if screen.iter().all(|v| v.inside()) {
                 setup_projected(screen, &setup, triangle, tris);
             } else {
-                // Crosses the clip volume (rare): clip-space positions recomputed for clipping.
+                // Crosses the clip volume (rare): clip-space positions recomputed for clipping
+                // (as the shading set-up recomputes them for a clipped piece's barycentrics).
                 let transform = self.vertex_transform(draw);
                 let clip = idx.map(|i| transform.clip_position(draw.mesh.positions[i as usize]));
                 setup_triangle(clip, &setup, triangle, tris);

@@ -131,8 +131,9 @@ struct SetUp<'a> {
     t: &'a RasterTriangle,
     draw: &'a Draw<'a>,
     verts: &'a DrawVertices,
-    /// The original triangle's vertices, which `t.bary()` refers to.
+    /// The original triangle's vertices, and the barycentric coordinates of `t`'s corners in it.
     idx: [u32; 3],
+    bary: [Vec3; 3],
     origin: (u32, u32),
     /// The planes of λₖ/wₖ, and their sum: the perspective divisor.
     weights: [Plane<f32>; 3],
@@ -143,7 +144,7 @@ impl SetUp<'_> {
     /// The plane of a vertex attribute (`get(i)`: its value at vertex `i` of the mesh).
     #[inline]
     fn plane(&self, get: impl Fn(usize) -> Vec3) -> Plane<Vec3> {
-        attribute_plane(&self.weights, self.t, self.idx, get)
+        attribute_plane(&self.weights, self.bary, self.idx, get)
     }
 
     /// The planes of the draw's view-space positions, normals and vertex colours, where it
@@ -183,13 +184,14 @@ fn weight_planes(t: &RasterTriangle, origin: (u32, u32)) -> [Plane<f32>; 3] {
     })
 }
 
-/// The plane of a vertex attribute over raster triangle `t` (`get(i)`: its value at vertex
-/// `i` of the mesh; `idx`: the original triangle's vertices, which `t.bary()` refers to).
+/// The plane of a vertex attribute over a raster triangle (`get(i)`: its value at vertex `i`
+/// of the mesh; `idx`: the original triangle's vertices; `bary`: the raster triangle's corners
+/// in the original).
 #[inline]
-fn attribute_plane(w: &[Plane<f32>; 3], t: &RasterTriangle, idx: [u32; 3], get: impl Fn(usize) -> Vec3) -> Plane<Vec3> {
+fn attribute_plane(w: &[Plane<f32>; 3], bary: [Vec3; 3], idx: [u32; 3], get: impl Fn(usize) -> Vec3) -> Plane<Vec3> {
     // In 4-lane vectors: the same operations on each component, a third of the instructions.
     let orig = idx.map(|i| Vec3A::from(get(i as usize)));
-    let p = Plane::weighted(w, t.bary().map(|b| orig[0] * b.x + orig[1] * b.y + orig[2] * b.z));
+    let p = Plane::weighted(w, bary.map(|b| orig[0] * b.x + orig[1] * b.y + orig[2] * b.z));
     Plane { c: p.c.into(), dx: p.dx.into(), dy: p.dy.into() }
 }
 
@@ -204,7 +206,13 @@ impl Prepared<'_> {
         let origin = (bounds[0], bounds[1]);
         let weights = weight_planes(t, origin);
         let divisor = Plane::weighted(&weights, [1.0f32; 3]);
-        SetUp { t, draw, verts: &pass.vertices[t.draw as usize], idx, origin, weights, divisor }
+        // A piece of a clipped triangle: the original in clip space, as the geometry pass
+        // clipped it.
+        let bary = t.bary(|| {
+            let m = self.vertex_transform(draw);
+            idx.map(|i| m.clip_position(draw.mesh.positions[i as usize]))
+        });
+        SetUp { t, draw, verts: &pass.vertices[t.draw as usize], idx, bary, origin, weights, divisor }
     }
 
     /// Sets up the shading of visible triangle `id`, one that is not batched
