@@ -1,6 +1,7 @@
 //! Determinism: the same scene gives the same bytes on 1 thread and on many — the final image,
-//! every AOV and the float layers. The work split (tiles, draws) and merge order are fixed, so
-//! the thread count can only change timing.
+//! every AOV and the float layers. The merge order is fixed and the work split (set-up's chunks
+//! are sized by the thread count: see `render::geometry_pass`) changes no pixel, so the thread
+//! count can only change timing.
 
 mod common;
 

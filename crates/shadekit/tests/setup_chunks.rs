@@ -1,4 +1,4 @@
-//! Set-up runs in chunks of 8192 triangles that may span draws, and the raster triangles keep
+//! Set-up runs in chunks of up to 8192 triangles that may span draws, and the raster triangles keep
 //! those chunks (ids = chunk, index). These tests pin what that must not change: the depth-test
 //! tie rule (the later draw wins) across a chunk boundary, and scenes with more draws than a
 //! chunk-per-draw split could number.
@@ -34,7 +34,8 @@ fn full_view_triangle() -> [Vec3; 3] {
 #[test]
 fn the_later_draw_wins_a_depth_tie_across_a_chunk_boundary() {
     // 8191 degenerate triangles, then one covering the view: drawn twice, its two copies are
-    // the last triangle of set-up chunk 0 and the last of chunk 1 (8192 triangles each).
+    // 8192 triangles apart, so in two set-up chunks (8192 triangles at most; with one thread,
+    // the last triangles of chunks 1 and 3 of 4096).
     let [a, b, c] = full_view_triangle();
     let mut indices = vec![0u32; 8191 * 3];
     indices.extend([1, 2, 3]);

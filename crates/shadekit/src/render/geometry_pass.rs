@@ -73,12 +73,24 @@ impl GeometryPass {
     }
 }
 
-/// Triangles per set-up work item. Clipping turns one triangle into at most 7, so a chunk's
-/// raster triangles stay within [`MAX_CHUNK_LEN`].
+/// Most triangles per set-up work item. Clipping turns one triangle into at most 7, so a
+/// chunk's raster triangles stay within [`MAX_CHUNK_LEN`].
 pub const SETUP_CHUNK: usize = 8192;
-/// Vertices per work item of the Gouraud vertex lighting.
+/// Most vertices per work item of the Gouraud vertex lighting.
 const LIGHT_CHUNK: usize = 4096;
 const _: () = assert!(SETUP_CHUNK * 7 <= MAX_CHUNK_LEN);
+
+/// The size of the work items a frame's `n` things (triangles, vertices) are split into: at
+/// most `most`, less where that gives each thread a few items (a mesh of a few thousand
+/// triangles would otherwise be one item, set up, binned and lit on one thread while the
+/// others wait), but not under `most / 8`. Where the items end changes no pixel: ids keep the
+/// submission order whatever the chunks, and each vertex is lit alike in any item.
+fn item_size(n: usize, most: usize) -> usize {
+    // A few items per thread; no more than 1024 in all below `most` each (so set-up's chunks
+    // stay far fewer than `MAX_CHUNKS` however many threads there are).
+    let items = (4 * rayon::current_num_threads()).min(1024);
+    n.div_ceil(items).clamp(most / 8, most)
+}
 
 /// Which sides of a draw's vertices are lit per vertex, `(front, back)`: a Gouraud draw's
 /// shown sides; none for other draws.
@@ -161,41 +173,40 @@ impl Prepared<'_> {
             // work item takes a range of vertices and lights the marked ones.
             let eval = |sign: f32, lit: &mut Vec<VertexLight>, used: &[AtomicBool]| {
                 refill(lit, positions.len(), VertexLight::default());
-                lit.par_chunks_mut(LIGHT_CHUNK).zip(used.par_chunks(LIGHT_CHUNK)).enumerate().for_each(
-                    |(c, (out, used))| {
-                        let mut lanes = Lanes::<BATCH>::default();
-                        let mut vertex_of = [0usize; BATCH];
-                        let flush = |lanes: &mut Lanes<BATCH>, vertex_of: &[usize; BATCH], out: &mut [VertexLight]| {
-                            shade_lanes(self.model, &self.lights, lanes);
-                            for (k, &j) in vertex_of[..lanes.len].iter().enumerate() {
-                                let (ambient, diffuse, specular) =
-                                    (lanes.ambient.get(k), lanes.diffuse.get(k), lanes.specular.get(k));
-                                out[j] = VertexLight { ambient, diffuse, specular };
-                            }
-                            lanes.len = 0;
-                        };
-                        for (j, used) in used.iter().enumerate() {
-                            if !used.load(Ordering::Relaxed) {
-                                continue;
-                            }
-                            let i = c * LIGHT_CHUNK + j;
-                            let (position, normal) = view_point(i);
-                            let point = SurfacePoint {
-                                position,
-                                normal: normal * sign,
-                                view: view_vector(self.orthographic, position),
-                                base_color: self.base_color(draw, verts, i as u32),
-                            };
-                            vertex_of[lanes.push(material, &point)] = j;
-                            if lanes.is_full() {
-                                flush(&mut lanes, &vertex_of, out);
-                            }
+                let chunk = item_size(positions.len(), LIGHT_CHUNK);
+                lit.par_chunks_mut(chunk).zip(used.par_chunks(chunk)).enumerate().for_each(|(c, (out, used))| {
+                    let mut lanes = Lanes::<BATCH>::default();
+                    let mut vertex_of = [0usize; BATCH];
+                    let flush = |lanes: &mut Lanes<BATCH>, vertex_of: &[usize; BATCH], out: &mut [VertexLight]| {
+                        shade_lanes(self.model, &self.lights, lanes);
+                        for (k, &j) in vertex_of[..lanes.len].iter().enumerate() {
+                            let (ambient, diffuse, specular) =
+                                (lanes.ambient.get(k), lanes.diffuse.get(k), lanes.specular.get(k));
+                            out[j] = VertexLight { ambient, diffuse, specular };
                         }
-                        if lanes.len > 0 {
+                        lanes.len = 0;
+                    };
+                    for (j, used) in used.iter().enumerate() {
+                        if !used.load(Ordering::Relaxed) {
+                            continue;
+                        }
+                        let i = c * chunk + j;
+                        let (position, normal) = view_point(i);
+                        let point = SurfacePoint {
+                            position,
+                            normal: normal * sign,
+                            view: view_vector(self.orthographic, position),
+                            base_color: self.base_color(draw, verts, i as u32),
+                        };
+                        vertex_of[lanes.push(material, &point)] = j;
+                        if lanes.is_full() {
                             flush(&mut lanes, &vertex_of, out);
                         }
-                    },
-                );
+                    }
+                    if lanes.len > 0 {
+                        flush(&mut lanes, &vertex_of, out);
+                    }
+                });
             };
             if let Some(lit) = &mut front {
                 eval(1.0, lit, &verts.used_front);
@@ -277,17 +288,18 @@ impl Prepared<'_> {
         let Recycled { chunks: mut recycled, mut vertices } = recycled;
         vertices.resize_with(self.draws.len(), DrawVertices::default);
         self.draws.par_iter().zip(&mut vertices).for_each(|(d, v)| self.vertex_stage(d, keep_geometry, v));
-        // Set-up work in chunks of SETUP_CHUNK triangles in (draw, triangle) order, a chunk
-        // spanning draws where they are small, so one big mesh spreads over the threads and
-        // many small ones do not make many tiny chunks.
+        // Set-up work in chunks of `chunk` triangles in (draw, triangle) order, a chunk spanning
+        // draws where they are small, so one big mesh spreads over the threads and many small
+        // ones do not make many tiny chunks.
+        let chunk = item_size(self.draws.iter().map(|d| d.index_count / 3).sum(), SETUP_CHUNK);
         let mut chunks: Vec<Vec<(usize, std::ops::Range<usize>)>> = vec![Vec::new()];
-        let mut room = SETUP_CHUNK;
+        let mut room = chunk;
         for (i, d) in self.draws.iter().enumerate() {
             let (mut start, n) = (0, d.index_count / 3);
             while start < n {
                 if room == 0 {
                     chunks.push(Vec::new());
-                    room = SETUP_CHUNK;
+                    room = chunk;
                 }
                 let end = n.min(start + room);
                 chunks.last_mut().expect("at least one chunk").push((i, start..end));
