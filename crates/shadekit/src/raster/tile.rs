@@ -10,7 +10,8 @@
 //! triangle masked off: for a triangle wider than 16 pixels its exact span per row (one integer
 //! division per edge), for a narrower one (most of a big mesh) the edge functions at each pixel,
 //! in f32 for a triangle of a few pixels, in i32 for one of up to 64 pixels and in f64 otherwise
-//! (exact in each case: see `SMALL_EXTENT`, `MEDIUM_EXTENT` and `EDGE_BOUND`).
+//! (exact in each case: see `SMALL_EXTENT`, `MEDIUM_EXTENT` and `EDGE_BOUND`). A few-pixel
+//! triangle of two to four rows takes all its rows in one chunk (`SmallBox`).
 
 use super::clip::GUARD_BAND;
 use super::setup::RasterTriangle;
@@ -261,6 +262,28 @@ crate::shading::lanes::simd_dispatch! {
             // The larger of the extents across and down.
             let extent = extent(t.x).max(extent(t.y));
             if extent <= SMALL_EXTENT {
+                // A box of 2 to 4 rows that fits a chunk at 8 or 4 columns a row: one chunk
+                // for the whole box (one row is a chunk already).
+                let (columns, rows) = (spans.x1 - spans.x0 + 1, spans.y1 - spans.y0 + 1);
+                if (2..=4).contains(&rows) {
+                    let small = SmallBox {
+                        spans: &spans,
+                        origin,
+                        row0: (spans.y0 - rect[1]) as usize * stride,
+                        stride,
+                        z,
+                        dz,
+                        position,
+                    };
+                    if rows == 2 && columns <= 8 {
+                        small.depth_test::<8>(depth, visible);
+                        continue;
+                    }
+                    if columns <= 4 {
+                        small.depth_test::<4>(depth, visible);
+                        continue;
+                    }
+                }
                 narrow_rows!(f32);
                 continue;
             }
@@ -278,6 +301,74 @@ crate::shading::lanes::simd_dispatch! {
                 let columns = RowRun { row, first, last, origin, z_row, dz, position };
                 depth_test_columns(depth, visible, &columns, |_| true);
             });
+        }
+    }
+}
+
+/// The depth test of a small triangle (see `SMALL_EXTENT`) whose box within the tile is at
+/// most `W` columns by `DEPTH_CHUNK / W` rows, `W` being 4 or 8: the whole box in one chunk of
+/// lanes, lane `j` at column `j mod W` and row `j div W` of the box, instead of a chunk per row
+/// (a triangle of a big mesh seen small covers a few pixels of two to four rows). Each pixel
+/// gets the operations the row-by-row test gives it (the row's depth from the edge values at
+/// the box's first column, then the step along the row; the edge tests in f32), so the same
+/// bits.
+struct SmallBox<'a> {
+    spans: &'a Spans,
+    /// The box's first column in the tile, and its first row's index in the buffers.
+    origin: usize,
+    row0: usize,
+    stride: usize,
+    /// The depth plane: the vertices' depths over the area, and the step per column.
+    z: [f64; 3],
+    dz: f64,
+    position: u32,
+}
+
+impl SmallBox<'_> {
+    #[inline(always)]
+    fn depth_test<const W: usize>(&self, depth: &mut [f32], visible: &mut [u32]) {
+        const { assert!((W == 4 || W == 8) && DEPTH_CHUNK == 16) };
+        let s = self.spans;
+        let (columns, rows) = ((s.x1 - s.x0) as i32 + 1, (s.y1 - s.y0) as usize + 1);
+        debug_assert!(columns as usize <= W && rows <= DEPTH_CHUNK / W);
+        // The W columns read and written: from the box's first, or as far left as the row's
+        // padding needs (the offsets from the box's origin then start below 0: masked off).
+        let start = self.origin.min(self.stride - W);
+        let base = start as i32 - self.origin as i32;
+        // Per row of the box (at most DEPTH_CHUNK / 4): the edge values at its first column,
+        // in f32 (exact, as in the narrow rows: see SMALL_EXTENT), and the depth there.
+        let mut e_row = [[0f32; 3]; DEPTH_CHUNK / 4];
+        let mut z_row = [0f64; DEPTH_CHUNK / 4];
+        let mut e = s.row;
+        for r in 0..rows {
+            e_row[r] = e.map(|e| e as f32);
+            z_row[r] = e[0] as f64 * self.z[0] + e[1] as f64 * self.z[1] + e[2] as f64 * self.z[2];
+            for (e, step) in e.iter_mut().zip(s.step_y) {
+                *e += step;
+            }
+        }
+        let (step_x, bias) = (s.step_x.map(|s| s as f32), s.bias.map(|b| b as f32));
+        let (mut old_d, mut old_v) = ([1.0f32; DEPTH_CHUNK], [NO_TRIANGLE; DEPTH_CHUNK]);
+        let at = |r: usize| self.row0 + r * self.stride + start;
+        for r in 0..rows {
+            old_d[r * W..(r + 1) * W].copy_from_slice(&depth[at(r)..at(r) + W]);
+            old_v[r * W..(r + 1) * W].copy_from_slice(&visible[at(r)..at(r) + W]);
+        }
+        let (mut new_d, mut new_v) = (old_d, old_v);
+        for j in 0..DEPTH_CHUNK {
+            let (r, i) = (j / W, base + (j % W) as i32);
+            let e = e_row[r];
+            let edge = |k: usize| e[k] + step_x[k] * i as f32 >= bias[k];
+            let z = (z_row[r] + self.dz * i as f64) as f32;
+            let pass = (i >= 0) & (i < columns) & (r < rows) & edge(0) & edge(1) & edge(2) & (z <= old_d[j]);
+            new_d[j] = if pass { z } else { old_d[j] };
+            new_v[j] = if pass { self.position } else { old_v[j] };
+        }
+        // Stored through an opaque pointer, as in `depth_test_columns`.
+        let (new_d, new_v) = std::hint::black_box((&new_d, &new_v));
+        for r in 0..rows {
+            depth[at(r)..at(r) + W].copy_from_slice(&new_d[r * W..(r + 1) * W]);
+            visible[at(r)..at(r) + W].copy_from_slice(&new_v[r * W..(r + 1) * W]);
         }
     }
 }
@@ -465,6 +556,49 @@ mod tests {
                 }
             });
         }
+    }
+
+    /// Few-pixel triangles of two to four rows take their whole box in one chunk: the same
+    /// depths and visible triangles as pixel by pixel, over rectangles of every width up to a
+    /// chunk and beyond (boxes at a row's end read the chunk from further left).
+    #[test]
+    fn small_boxes_in_one_chunk_are_the_pixel_by_pixel_test() {
+        let vp = Viewport { width: 96, height: 64 };
+        let d = DrawSetup { viewport: &vp, cull: Cull::None, mirrored: false, draw: 0 };
+        let mut rng = Rng(0x5B0C);
+        let mut triangles = Vec::new();
+        for n in 0..10_000 {
+            // Up to 8 pixels across and 5 down (a pixel is 2/96 by 2/64 in NDC), overlapping.
+            let (cx, cy) = (rng.range(-1.05, 1.05), rng.range(-1.05, 1.05));
+            let (sx, sy) = (rng.range(0.5, 8.0) / 48.0, rng.range(0.5, 5.0) / 32.0);
+            let mut v = || Vec4::new(cx + rng.range(0.0, sx), cy + rng.range(0.0, sy), rng.range(-1.0, 1.0), 1.0);
+            setup_triangle([v(), v(), v()], &d, n, &mut triangles);
+        }
+        let list: Vec<u32> = (0..triangles.len() as u32).collect();
+        let mut vis = TileVisibility::default();
+        let mut one_chunk = 0;
+        for width in [1, 2, 3, 5, 8, 13, 16, 17, 30, 64, 96] {
+            let rect = [96 - width, 0, 95, 63];
+            for t in &triangles {
+                let Some(s) = Spans::new(t, rect) else { continue };
+                let (columns, rows) = (s.x1 - s.x0 + 1, s.y1 - s.y0 + 1);
+                let extent = |v: [i32; 3]| *v.iter().max().unwrap() as i64 - *v.iter().min().unwrap() as i64;
+                let small = extent(t.x).max(extent(t.y)) <= SMALL_EXTENT;
+                one_chunk += (small && (2..=4).contains(&rows) && (columns <= 4 || rows == 2 && columns <= 8)) as usize;
+            }
+            vis.rasterize_into(triangles.as_slice(), &list, rect);
+            let (depth, visible) = reference(&triangles, rect);
+            let got_visible: Vec<u32> = vis.rows().flatten().copied().collect();
+            let got_depth: Vec<u32> = vis
+                .depth
+                .chunks_exact(vis.stride)
+                .flat_map(|row| &row[..width as usize])
+                .map(|z| z.to_bits())
+                .collect();
+            assert_eq!(got_visible, visible, "visible triangles over {rect:?}");
+            assert_eq!(got_depth, depth.iter().map(|z| z.to_bits()).collect::<Vec<_>>(), "depths over {rect:?}");
+        }
+        assert!(one_chunk > 4000, "the one-chunk boxes are tested ({one_chunk})");
     }
 
     #[test]
