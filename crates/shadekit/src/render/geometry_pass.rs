@@ -12,7 +12,7 @@ use crate::raster::setup::{setup_projected, setup_triangle, DrawSetup, RasterTri
 use crate::raster::triangles::{Chunked, MAX_CHUNK_LEN};
 use crate::raster::vertex::{refill, transform, VertexOutput, VertexTransform};
 use crate::scene::{LightingModel, Side};
-use crate::shading::lanes::{shade_lanes, Lanes, BATCH};
+use crate::shading::lanes::{shade_lanes, simd_dispatch, Lanes, BATCH};
 use crate::shading::{shade, Components, SurfacePoint};
 use glam::Vec3;
 use rayon::prelude::*;
@@ -44,6 +44,29 @@ pub struct VertexLight {
     pub ambient: Vec3,
     pub diffuse: Vec3,
     pub specular: Vec3,
+}
+
+simd_dispatch! {
+    /// The view-space positions, normals (times `sign`) and view vectors of mesh vertices
+    /// `vertices` into lanes 0.. of `lanes`, recomputed as the vertex stage computes them (the
+    /// same operations, so the same bits): a loop over lanes, so that their square roots and
+    /// divisions run side by side in vector lanes.
+    fn surface_points(
+        m: &VertexTransform,
+        positions: &[Vec3],
+        normals: &[Vec3],
+        vertices: &[usize],
+        sign: f32,
+        orthographic: bool,
+        lanes: &mut Lanes<BATCH>,
+    ) {
+        for (k, &i) in vertices.iter().enumerate() {
+            let position = m.view_position(positions[i]);
+            lanes.position.set(k, position);
+            lanes.normal.set(k, m.view_normal(normals[i]) * sign);
+            lanes.view.set(k, view_vector(orthographic, position));
+        }
+    }
 }
 
 /// What flat shading needs of the original triangle.
@@ -165,46 +188,56 @@ impl Prepared<'_> {
             let material = &self.materials[draw.material];
             let normals = draw.mesh.normals.as_deref().expect("gouraud draws have normals");
             let out = &verts.out;
-            let view_point = |i: usize| match &out.view_normal {
-                Some(stored) => (out.view_position[i], stored[i]),
-                None => (m.view_position(positions[i]), m.view_normal(normals[i])),
-            };
             // Lit in batches of lanes, as the pixels are: the same kernel, the same bits. Each
-            // work item takes a range of vertices and lights the marked ones.
+            // work item takes a range of vertices and lights the marked ones, a batch at a time:
+            // their indices first, then their surface points lane by lane.
             let eval = |sign: f32, lit: &mut Vec<VertexLight>, used: &[AtomicBool]| {
                 refill(lit, positions.len(), VertexLight::default());
                 let chunk = item_size(positions.len(), LIGHT_CHUNK);
-                lit.par_chunks_mut(chunk).zip(used.par_chunks(chunk)).enumerate().for_each(|(c, (out, used))| {
+                lit.par_chunks_mut(chunk).zip(used.par_chunks(chunk)).enumerate().for_each(|(c, (lit, used))| {
                     let mut lanes = Lanes::<BATCH>::default();
-                    let mut vertex_of = [0usize; BATCH];
-                    let flush = |lanes: &mut Lanes<BATCH>, vertex_of: &[usize; BATCH], out: &mut [VertexLight]| {
+                    lanes.fill_material(0..BATCH, material);
+                    // The batch's vertices, as indices into the mesh.
+                    let mut vertices = [0usize; BATCH];
+                    let flush = |lanes: &mut Lanes<BATCH>, vertices: &[usize], lit: &mut [VertexLight]| {
+                        match &out.view_normal {
+                            Some(stored) => {
+                                for (k, &i) in vertices.iter().enumerate() {
+                                    let position = out.view_position[i];
+                                    lanes.position.set(k, position);
+                                    lanes.normal.set(k, stored[i] * sign);
+                                    lanes.view.set(k, view_vector(self.orthographic, position));
+                                }
+                            }
+                            None => surface_points(&m, positions, normals, vertices, sign, self.orthographic, lanes),
+                        }
+                        match &verts.base_color {
+                            Some(colors) => {
+                                vertices.iter().enumerate().for_each(|(k, &i)| lanes.base_color.set(k, colors[i]))
+                            }
+                            None => lanes.base_color.fill(0..vertices.len(), material.color),
+                        }
+                        lanes.len = vertices.len();
                         shade_lanes(self.model, &self.lights, lanes);
-                        for (k, &j) in vertex_of[..lanes.len].iter().enumerate() {
+                        for (k, &i) in vertices.iter().enumerate() {
                             let (ambient, diffuse, specular) =
                                 (lanes.ambient.get(k), lanes.diffuse.get(k), lanes.specular.get(k));
-                            out[j] = VertexLight { ambient, diffuse, specular };
+                            lit[i - c * chunk] = VertexLight { ambient, diffuse, specular };
                         }
-                        lanes.len = 0;
                     };
+                    let mut n = 0;
                     for (j, used) in used.iter().enumerate() {
-                        if !used.load(Ordering::Relaxed) {
-                            continue;
-                        }
-                        let i = c * chunk + j;
-                        let (position, normal) = view_point(i);
-                        let point = SurfacePoint {
-                            position,
-                            normal: normal * sign,
-                            view: view_vector(self.orthographic, position),
-                            base_color: self.base_color(draw, verts, i as u32),
-                        };
-                        vertex_of[lanes.push(material, &point)] = j;
-                        if lanes.is_full() {
-                            flush(&mut lanes, &vertex_of, out);
+                        if used.load(Ordering::Relaxed) {
+                            vertices[n] = c * chunk + j;
+                            n += 1;
+                            if n == BATCH {
+                                flush(&mut lanes, &vertices, lit);
+                                n = 0;
+                            }
                         }
                     }
-                    if lanes.len > 0 {
-                        flush(&mut lanes, &vertex_of, out);
+                    if n > 0 {
+                        flush(&mut lanes, &vertices[..n], lit);
                     }
                 });
             };

@@ -24,9 +24,8 @@ use super::prepare::{Draw, Mode, Prepared};
 use crate::raster::setup::RasterTriangle;
 use crate::raster::triangles::TriangleList;
 use crate::raster::SUBPIXEL_ONE;
-use crate::scene::{LightingModel, MaterialKind};
+use crate::scene::LightingModel;
 use crate::shading::lanes::{shade_lanes, simd_dispatch, Lanes, Soa3, BATCH};
-use crate::shading::transcendental::whole_exponent;
 use crate::shading::{Components, SurfaceMaterial};
 use glam::{Vec3, Vec3A};
 
@@ -790,15 +789,8 @@ impl LitBatch {
         if matches!(self.material_from, Some((i, from)) if i == index && from <= start) {
             return;
         }
-        let (b, lanes) = (&mut self.lanes, start..BATCH);
-        b.specular_color.fill(lanes.clone(), m.specular);
-        b.shininess[lanes.clone()].fill(m.shininess);
-        b.whole_shininess[lanes.clone()].fill(whole_exponent(m.shininess));
-        b.has_specular[lanes.clone()].fill(m.kind == MaterialKind::Phong);
-        b.ka[lanes.clone()].fill(m.ka);
-        b.kd[lanes.clone()].fill(m.kd);
-        b.ks[lanes.clone()].fill(m.ks);
-        self.emissive.fill(lanes, m.emissive);
+        self.lanes.fill_material(start..BATCH, m);
+        self.emissive.fill(start..BATCH, m.emissive);
         self.material_from = Some((index, start));
     }
 

@@ -132,6 +132,18 @@ impl<const N: usize> Lanes<N> {
         i
     }
 
+    /// The material's fields of lanes `r` (what [`Self::push`] sets besides the point), for
+    /// lanes whose points are set apart from it.
+    pub fn fill_material(&mut self, r: Range<usize>, m: &SurfaceMaterial) {
+        self.specular_color.fill(r.clone(), m.specular);
+        self.shininess[r.clone()].fill(m.shininess);
+        self.whole_shininess[r.clone()].fill(whole_exponent(m.shininess));
+        self.has_specular[r.clone()].fill(m.kind == MaterialKind::Phong);
+        self.ka[r.clone()].fill(m.ka);
+        self.kd[r.clone()].fill(m.kd);
+        self.ks[r].fill(m.ks);
+    }
+
     /// Lane `i`'s result, with `emissive` as the emitted term.
     #[inline]
     pub fn components(&self, i: usize, emissive: Vec3) -> Components {
