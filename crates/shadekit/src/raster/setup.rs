@@ -7,7 +7,7 @@
 //! (in y-down space, for positive area: a *top* edge runs in +x with dy = 0, a *left* edge has
 //! dy < 0), so edges shared by two triangles are covered exactly once.
 
-use super::clip::{clip_triangle, is_inside_xyzw, ClipVertex, Clipped};
+use super::clip::{clip_triangle, is_inside_xyzw, ClipVertex, Clipped, GUARD_BAND};
 use super::SUBPIXEL_ONE;
 use glam::{Vec3, Vec4};
 
@@ -331,7 +331,7 @@ fn push_covering(
     // A triangle smaller than a few pixels often covers no pixel centre at all (most of a
     // million-triangle mesh seen small): testing its few candidates here keeps it out of the
     // frame's memory, the bins and the tiles.
-    if centre_count(bounds) > SMALL_BOX_CENTRES || t.covers_a_centre(bounds) {
+    if centre_count(bounds) > SMALL_BOX_CENTRES || covers_a_centre(c.x, c.y, bounds) {
         out.push(t);
     }
 }
@@ -395,41 +395,63 @@ fn centre_count([x0, y0, x1, y1]: [i64; 4]) -> i64 {
     (x1 - x0 + 1) * (y1 - y0 + 1)
 }
 
-impl RasterTriangle {
-    /// Whether the triangle covers the centre of a pixel of `bounds` (inclusive, at most
-    /// [`SMALL_BOX_CENTRES`] centres): all three edge functions there at least their fill-rule
-    /// bias, the tile rasterizer's test. Branch-free over four candidate centres, one loop per
-    /// box width so that the candidates' offsets are constants.
-    fn covers_a_centre(&self, [x0, y0, x1, y1]: [i64; 4]) -> bool {
+crate::shading::lanes::simd_dispatch! {
+    /// Whether the triangle of corners `x`, `y` covers the centre of a pixel of `bounds`
+    /// (inclusive, at most [`SMALL_BOX_CENTRES`] centres): all three edge functions there at
+    /// least their fill-rule bias, the tile rasterizer's test. The three edges side by side in
+    /// f64 vector lanes (exact: see `SMALL_BOX_EXACT`), over four candidate centres, the first
+    /// `count` of the box's in row order — candidate `m` at `(m mod w, m div w)` pixels from
+    /// the first for a box `w` wide, the edge values stepped from there — branch-free.
+    fn covers_a_centre(x: [i32; 3], y: [i32; 3], [x0, y0, x1, y1]: [i64; 4]) -> bool {
         let count = centre_count([x0, y0, x1, y1]);
         debug_assert!((1..=SMALL_BOX_CENTRES).contains(&count));
-        match x1 - x0 + 1 {
-            1 => self.covers_a_candidate::<1>(x0, y0, count),
-            2 => self.covers_a_candidate::<2>(x0, y0, count),
-            3 => self.covers_a_candidate::<3>(x0, y0, count),
-            _ => self.covers_a_candidate::<4>(x0, y0, count),
+        // Lane k: edge k, from corner (k + 1) mod 3 to corner (k + 2) mod 3; lane 3 repeats
+        // edge 0, to fill the vector.
+        const FROM: [usize; 4] = [1, 2, 0, 1];
+        const TO: [usize; 4] = [2, 0, 1, 2];
+        let (cx, cy) = ((x0 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2) as f64, (y0 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2) as f64);
+        let (mut e, mut step_x, mut step_y, mut bias) = ([0f64; 4], [0f64; 4], [0f64; 4], [0f64; 4]);
+        for l in 0..4 {
+            let (ax, ay) = (x[FROM[l]] as f64, y[FROM[l]] as f64);
+            let (dx, dy) = (x[TO[l]] as f64 - ax, y[TO[l]] as f64 - ay);
+            e[l] = dx * (cy - ay) - dy * (cx - ax);
+            (step_x[l], step_y[l]) = (-dy * SUBPIXEL_ONE as f64, dx * SUBPIXEL_ONE as f64);
+            // `RasterTriangle::edge_bias`: 0 on a top or left edge.
+            let top_left = (dy == 0.0) & (dx > 0.0) | (dy < 0.0);
+            bias[l] = if top_left { 0.0 } else { 1.0 };
         }
-    }
-
-    /// [`Self::covers_a_centre`] for a box `W` pixels wide from pixel (x0, y0): its first
-    /// `count` centres in row order are `W` to a row, candidate `m` at `(m mod W, m div W)`
-    /// pixels from the first (the edge functions stepped from the first centre: exact, they are
-    /// affine in whole numbers; by constants 0 to 3, so with additions, not multiplications).
-    #[inline(always)]
-    fn covers_a_candidate<const W: usize>(&self, x0: i64, y0: i64, count: i64) -> bool {
-        const { assert!(W >= 1 && W as i64 <= SMALL_BOX_CENTRES && SMALL_BOX_CENTRES == 4) };
-        let (cx, cy) = (x0 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2, y0 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2);
-        let mut inside = [true; 4];
-        for k in 0..3 {
-            let (e, (step_x, step_y), bias) = (self.edge(k, cx, cy), self.edge_step(k), self.edge_bias(k));
-            for (m, inside) in inside.iter_mut().enumerate() {
-                let (i, j) = ((m % W) as i64, (m / W) as i64);
-                *inside &= e + i * step_x + j * step_y >= bias;
+        // Candidate m's offsets from the first centre, per box width.
+        const AT: [[(f64, f64); 4]; 4] = {
+            let mut at = [[(0.0, 0.0); 4]; 4];
+            let mut w = 1;
+            while w <= 4 {
+                let mut m = 0;
+                while m < 4 {
+                    at[w - 1][m] = ((m % w) as f64, (m / w) as f64);
+                    m += 1;
+                }
+                w += 1;
             }
+            at
+        };
+        let at = &AT[(x1 - x0) as usize];
+        let mut covered = false;
+        for (m, &(i, j)) in at.iter().enumerate() {
+            let mut inside = true;
+            for l in 0..4 {
+                inside &= e[l] + i * step_x[l] + j * step_y[l] >= bias[l];
+            }
+            covered |= inside & ((m as i64) < count);
         }
-        (0..4).fold(false, |covered, m| covered | (inside[m] & ((m as i64) < count)))
+        covered
     }
 }
+
+/// [`covers_a_centre`]'s edge values are exact in f64: at a pixel centre within 4 pixels of the
+/// image, with corners in the guard band, a coordinate difference is below this many subpixels,
+/// so each product is an integer below its square and the values below twice that, < 2⁵³.
+const SMALL_BOX_EXACT: i64 = (GUARD_BAND as i64 + 2) * crate::image::MAX_IMAGE_SIDE as i64 * SUBPIXEL_ONE;
+const _: () = assert!(2 * SMALL_BOX_EXACT * SMALL_BOX_EXACT < 1 << 53);
 
 /// Twice the signed area of triangle (a, b, c), in fixed-point units squared.
 #[inline]
@@ -566,7 +588,7 @@ mod tests {
                     (0..3).all(|k| t.edge(k, cx, cy) >= t.edge_bias(k))
                 })
             });
-            assert_eq!(t.covers_a_centre(bounds), definition, "{x:?} {y:?} over {bounds:?}");
+            assert_eq!(covers_a_centre(x, y, bounds), definition, "{x:?} {y:?} over {bounds:?}");
             if definition {
                 kept += 1;
             } else {
