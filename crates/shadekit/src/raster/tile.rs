@@ -72,6 +72,11 @@ struct Spans {
 }
 
 impl Spans {
+    /// The spans of `t` over `rect`; `None` where its box misses the rectangle. The three edges'
+    /// values, steps and fill-rule biases are computed side by side in lanes (lane 3 repeats
+    /// edge 0 to fill a vector), as [`RasterTriangle::edge`], [`RasterTriangle::edge_step`] and
+    /// [`RasterTriangle::edge_bias`] give them.
+    #[inline(always)]
     fn new(t: &RasterTriangle, rect: [u32; 4]) -> Option<Spans> {
         let bounds = t.bounds();
         let x0 = bounds[0].max(rect[0]);
@@ -83,17 +88,20 @@ impl Spans {
         }
         let cx = x0 as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
         let cy = y0 as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
-        let steps = [t.edge_step(0), t.edge_step(1), t.edge_step(2)];
-        Some(Spans {
-            x0,
-            y0,
-            x1,
-            y1,
-            bias: [t.edge_bias(0), t.edge_bias(1), t.edge_bias(2)],
-            row: [t.edge(0, cx, cy), t.edge(1, cx, cy), t.edge(2, cx, cy)],
-            step_x: steps.map(|s| s.0),
-            step_y: steps.map(|s| s.1),
-        })
+        // Lane k: edge k, from corner (k + 1) mod 3 to (k + 2) mod 3.
+        const FROM: [usize; 4] = [1, 2, 0, 1];
+        const TO: [usize; 4] = [2, 0, 1, 2];
+        let (mut row, mut step_x, mut step_y, mut bias) = ([0i64; 4], [0i64; 4], [0i64; 4], [0i64; 4]);
+        for l in 0..4 {
+            let (ax, ay) = (t.x[FROM[l]], t.y[FROM[l]]);
+            let (dx, dy) = (t.x[TO[l]] - ax, t.y[TO[l]] - ay);
+            row[l] = dx as i64 * (cy - ay as i64) - dy as i64 * (cx - ax as i64);
+            (step_x[l], step_y[l]) = (-(dy as i64) * SUBPIXEL_ONE, dx as i64 * SUBPIXEL_ONE);
+            // 0 on a top edge (dy = 0, dx > 0) or a left one (dy < 0).
+            bias[l] = !((dy == 0) & (dx > 0) | (dy < 0)) as i64;
+        }
+        let edges = |v: [i64; 4]| [v[0], v[1], v[2]];
+        Some(Spans { x0, y0, x1, y1, bias: edges(bias), row: edges(row), step_x: edges(step_x), step_y: edges(step_y) })
     }
 
     /// The covered offsets `[lo, hi]` (from x0) of the row whose edge values at x0 are `e`.
@@ -498,6 +506,31 @@ mod tests {
             covered += visible.iter().filter(|&&t| t != NO_TRIANGLE).count();
         }
         assert!(covered > 500, "the triangles should cover much of the rectangles ({covered} pixels)");
+    }
+
+    /// The spans' edge values at the box's first centre, their steps and biases are the
+    /// triangle's own ([`RasterTriangle::edge`], `edge_step`, `edge_bias`), for either winding,
+    /// edges of every direction (axis-aligned ones too: the fill rule's cases) and boxes clipped
+    /// by the rectangle.
+    #[test]
+    fn spans_start_from_the_triangles_edge_functions() {
+        let mut rng = Rng(0xED6E);
+        let rect = [100, 80, 163, 143];
+        for n in 0..20_000 {
+            // Corners on a coarse grid every other time, so that edges are often axis-aligned.
+            let mut c = |o: f32| {
+                let v = rng.range(o - 40.0, o + 40.0);
+                (if n % 2 == 0 { (v / 8.0).round() * 8.0 } else { v } * 256.0) as i32
+            };
+            let t = RasterTriangle::at_corners([c(130.0), c(130.0), c(130.0)], [c(110.0), c(110.0), c(110.0)]);
+            let Some(s) = Spans::new(&t, rect) else { continue };
+            let (cx, cy) = (s.x0 as i64 * 256 + 128, s.y0 as i64 * 256 + 128);
+            for k in 0..3 {
+                assert_eq!(s.row[k], t.edge(k, cx, cy), "edge {k} of {:?} {:?}", t.x, t.y);
+                assert_eq!((s.step_x[k], s.step_y[k]), t.edge_step(k));
+                assert_eq!(s.bias[k], t.edge_bias(k));
+            }
+        }
     }
 
     /// The f32 edge tests of small triangles are exact: for triangles spanning up to
