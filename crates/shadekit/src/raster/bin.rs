@@ -15,8 +15,13 @@ use rayon::prelude::*;
 #[inline]
 fn for_each_tile(t: &RasterTriangle, tiles_x: u32, tiles_y: u32, mut f: impl FnMut(usize)) {
     let [x0, y0, x1, y1] = t.bounds();
-    for ty in y0 / TILE_SIZE..=(y1 / TILE_SIZE).min(tiles_y - 1) {
-        for tx in x0 / TILE_SIZE..=(x1 / TILE_SIZE).min(tiles_x - 1) {
+    // Most triangles of a big mesh lie in one tile: that one without the loops.
+    let (tx0, ty0) = (x0 / TILE_SIZE, y0 / TILE_SIZE);
+    if (tx0, ty0) == ((x1 / TILE_SIZE).min(tiles_x - 1), (y1 / TILE_SIZE).min(tiles_y - 1)) {
+        return f((ty0 * tiles_x + tx0) as usize);
+    }
+    for ty in ty0..=(y1 / TILE_SIZE).min(tiles_y - 1) {
+        for tx in tx0..=(x1 / TILE_SIZE).min(tiles_x - 1) {
             f((ty * tiles_x + tx) as usize);
         }
     }
