@@ -162,7 +162,7 @@ pub struct DrawSetup<'a> {
     pub draw: u32,
 }
 
-/// A projected vertex: fixed-point position and the values interpolated across the triangle.
+/// A projected corner of a clipped polygon: fixed-point position, window depth and `1/w`.
 #[derive(Clone, Copy)]
 struct ScreenVertex {
     x: i32,
@@ -317,9 +317,15 @@ fn push_covering(
     out: &mut Vec<RasterTriangle>,
 ) {
     let Some(bounds) = centres_in_image(c.x, c.y, d.viewport) else { return };
+    // A triangle smaller than a few pixels often covers no pixel centre at all (most of a
+    // million-triangle mesh seen small): testing its few candidates here keeps it out of the
+    // frame's memory, the bins and the tiles.
+    if centre_count(bounds) <= SMALL_BOX_CENTRES && !covers_a_centre(c.x, c.y, bounds) {
+        return;
+    }
     debug_assert!(triangle <= TRIANGLE_MASK);
     let flags = if back_facing { BACK_FACING } else { 0 } | if swapped { SWAPPED } else { 0 };
-    let t = RasterTriangle {
+    out.push(RasterTriangle {
         x: c.x,
         y: c.y,
         z: c.z,
@@ -327,13 +333,7 @@ fn push_covering(
         draw: d.draw,
         triangle_and_flags: triangle | flags,
         piece: c.piece,
-    };
-    // A triangle smaller than a few pixels often covers no pixel centre at all (most of a
-    // million-triangle mesh seen small): testing its few candidates here keeps it out of the
-    // frame's memory, the bins and the tiles.
-    if centre_count(bounds) > SMALL_BOX_CENTRES || covers_a_centre(c.x, c.y, bounds) {
-        out.push(t);
-    }
+    });
 }
 
 /// Facing, culling and the fan of raster triangles of a projected convex polygon made by
