@@ -109,8 +109,8 @@ const _: () = assert!(SETUP_CHUNK * 7 <= MAX_CHUNK_LEN);
 /// others wait), but not under `most / 8`. Where the items end changes no pixel: ids keep the
 /// submission order whatever the chunks, and each vertex is lit alike in any item.
 fn item_size(n: usize, most: usize) -> usize {
-    // A few items per thread; no more than 1024 in all below `most` each (so set-up's chunks
-    // stay far fewer than `MAX_CHUNKS` however many threads there are).
+    // Four items per thread, but never more than 1024 items smaller than `most` (so set-up's
+    // chunks stay far fewer than `MAX_CHUNKS` however many threads there are).
     let items = (4 * rayon::current_num_threads()).min(1024);
     n.div_ceil(items).clamp(most / 8, most)
 }
