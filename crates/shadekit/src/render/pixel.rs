@@ -240,47 +240,61 @@ impl Prepared<'_> {
         let s = self.set_up(pass, id);
         let (draw, verts) = (s.draw, s.verts);
         let material = &self.materials[draw.material];
+        if draw.mode == Mode::Gouraud {
+            return self.batched_gouraud(&s, material);
+        }
+        debug_assert!(self.mode_lit_per_pixel(draw.mode));
         let [position, normal, color] = s.vertex_planes();
-        let planes = if draw.mode == Mode::Gouraud {
-            let per_vertex = if s.t.back_facing() { &verts.gouraud_back } else { &verts.gouraud_front };
-            let g = per_vertex.as_ref().expect("gouraud results for the drawn side");
-            // A frame that is only the colour image (the draw keeps no positions then) reads the
-            // emitted term only in the sum, where a zero one adds nothing (see
-            // `GouraudPlanes::emitted`).
-            let emissive = material.emissive;
-            let emitted = (position.is_some() || emissive != Vec3::ZERO).then(|| s.plane(|_| emissive));
-            BatchedPlanes::Gouraud(GouraudTriangle {
-                divisor: s.divisor,
-                position: position.unwrap_or_default(),
-                normal: normal.unwrap_or_default(),
-                planes: GouraudPlanes {
-                    lit: [s.plane(|i| g[i].ambient), s.plane(|i| g[i].diffuse), s.plane(|i| g[i].specular)],
-                    emitted,
-                },
-                sign: s.sign(),
-            })
-        } else {
-            debug_assert!(self.mode_lit_per_pixel(draw.mode));
-            let flat = draw.mode == Mode::Flat || normal.is_none();
-            BatchedPlanes::Lit(LitTriangle {
-                divisor: s.divisor,
-                position: position.expect("per-pixel lit draws keep their view positions"),
-                normal: normal.unwrap_or_default(),
-                color: color.unwrap_or_default(),
-                sign: s.sign(),
-                // The face's normal for a flat draw (which keeps no vertex normals); the zero
-                // normal where a smooth one has none.
-                face_normal: flat.then(|| {
-                    if draw.mode == Mode::Flat {
-                        self.face_data(draw, verts, s.idx).normal
-                    } else {
-                        Vec3::ZERO
-                    }
-                }),
-                material_color: color.is_none().then_some(material.color),
-                orthographic: self.orthographic,
-            })
-        };
+        let flat = draw.mode == Mode::Flat || normal.is_none();
+        let planes = BatchedPlanes::Lit(LitTriangle {
+            divisor: s.divisor,
+            position: position.expect("per-pixel lit draws keep their view positions"),
+            normal: normal.unwrap_or_default(),
+            color: color.unwrap_or_default(),
+            sign: s.sign(),
+            // The face's normal for a flat draw (which keeps no vertex normals); the zero
+            // normal where a smooth one has none.
+            face_normal: flat.then(|| {
+                if draw.mode == Mode::Flat {
+                    self.face_data(draw, verts, s.idx).normal
+                } else {
+                    Vec3::ZERO
+                }
+            }),
+            material_color: color.is_none().then_some(material.color),
+            orthographic: self.orthographic,
+        });
+        BatchedTriangle { origin: s.origin, material_index: draw.material, material, planes }
+    }
+
+    /// [`Self::batched_triangle`] for a Gouraud draw, from its set-up: only the planes it
+    /// reads (not [`SetUp::vertex_planes`], whose colour plane it never needs and whose result,
+    /// returned through the stack, a million-triangle frame had waited on reloading).
+    #[inline(always)]
+    fn batched_gouraud<'a>(&self, s: &SetUp<'a>, material: &'a SurfaceMaterial) -> BatchedTriangle<'a> {
+        let (draw, verts) = (s.draw, s.verts);
+        // The geometry only the AOVs and float layers read (a colour-only frame keeps none);
+        // the vertex colours are in the vertex lighting already.
+        let out = &verts.out;
+        let position = (!out.view_position.is_empty()).then(|| s.plane(|i| out.view_position[i]));
+        let normal = out.view_normal.as_deref().map(|n| s.plane(|i| n[i]));
+        let per_vertex = if s.t.back_facing() { &verts.gouraud_back } else { &verts.gouraud_front };
+        let g = per_vertex.as_ref().expect("gouraud results for the drawn side");
+        // A frame that is only the colour image (the draw keeps no positions then) reads the
+        // emitted term only in the sum, where a zero one adds nothing (see
+        // `GouraudPlanes::emitted`).
+        let emissive = material.emissive;
+        let emitted = (position.is_some() || emissive != Vec3::ZERO).then(|| s.plane(|_| emissive));
+        let planes = BatchedPlanes::Gouraud(GouraudTriangle {
+            divisor: s.divisor,
+            position: position.unwrap_or_default(),
+            normal: normal.unwrap_or_default(),
+            planes: GouraudPlanes {
+                lit: [s.plane(|i| g[i].ambient), s.plane(|i| g[i].diffuse), s.plane(|i| g[i].specular)],
+                emitted,
+            },
+            sign: s.sign(),
+        });
         BatchedTriangle { origin: s.origin, material_index: draw.material, material, planes }
     }
 
