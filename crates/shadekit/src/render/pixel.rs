@@ -244,11 +244,17 @@ impl Prepared<'_> {
             return self.batched_gouraud(&s, material);
         }
         debug_assert!(self.mode_lit_per_pixel(draw.mode));
-        let [position, normal, color] = s.vertex_planes();
+        // The planes made here rather than by `SetUp::vertex_planes`, whose array, returned
+        // through the stack, the set-up waited on reloading (3 % of a sphere-1m frame).
+        let out = &verts.out;
+        debug_assert!(!out.view_position.is_empty(), "per-pixel lit draws keep their view positions");
+        let position = s.plane(|i| out.view_position[i]);
+        let normal = out.view_normal.as_deref().map(|n| s.plane(|i| n[i]));
+        let color = verts.base_color.as_deref().map(|c| s.plane(|i| c[i]));
         let flat = draw.mode == Mode::Flat || normal.is_none();
         let planes = BatchedPlanes::Lit(LitTriangle {
             divisor: s.divisor,
-            position: position.expect("per-pixel lit draws keep their view positions"),
+            position,
             normal: normal.unwrap_or_default(),
             color: color.unwrap_or_default(),
             sign: s.sign(),
@@ -268,8 +274,7 @@ impl Prepared<'_> {
     }
 
     /// [`Self::batched_triangle`] for a Gouraud draw, from its set-up: only the planes it
-    /// reads (not [`SetUp::vertex_planes`], whose colour plane it never needs and whose result,
-    /// returned through the stack, a million-triangle frame had waited on reloading).
+    /// reads (the vertex colours are in its vertex lighting already).
     #[inline(always)]
     fn batched_gouraud<'a>(&self, s: &SetUp<'a>, material: &'a SurfaceMaterial) -> BatchedTriangle<'a> {
         let (draw, verts) = (s.draw, s.verts);
