@@ -134,14 +134,18 @@ impl RasterTriangle {
     #[inline]
     pub fn edge_bias(&self, k: usize) -> i64 {
         let (a, b) = ((k + 1) % 3, (k + 2) % 3);
-        let dx = self.x[b] - self.x[a];
-        let dy = self.y[b] - self.y[a];
-        if (dy == 0 && dx > 0) || dy < 0 {
-            0
-        } else {
-            1
-        }
+        !is_top_left(self.x[b] - self.x[a], self.y[b] - self.y[a]) as i64
     }
+}
+
+/// The fill rule: whether an edge running `(dx, dy)` (subpixels, y down, positive area) is a
+/// top edge (`dy = 0`, `dx > 0`) or a left one (`dy < 0`), whose points count as inside.
+/// Branch-free, so the set-up and the depth test can take three edges side by side in lanes;
+/// on the differences as integers or as the f64 lanes that hold them exactly.
+#[inline(always)]
+pub fn is_top_left<T: PartialOrd + Default>(dx: T, dy: T) -> bool {
+    let zero = T::default();
+    (dy == zero) & (dx > zero) | (dy < zero)
 }
 
 /// Maps clip space to the image.
@@ -416,9 +420,7 @@ crate::shading::lanes::simd_dispatch! {
             let (dx, dy) = (x[TO[l]] as f64 - ax, y[TO[l]] as f64 - ay);
             e[l] = dx * (cy - ay) - dy * (cx - ax);
             (step_x[l], step_y[l]) = (-dy * SUBPIXEL_ONE as f64, dx * SUBPIXEL_ONE as f64);
-            // `RasterTriangle::edge_bias`: 0 on a top or left edge.
-            let top_left = (dy == 0.0) & (dx > 0.0) | (dy < 0.0);
-            bias[l] = if top_left { 0.0 } else { 1.0 };
+            bias[l] = if is_top_left(dx, dy) { 0.0 } else { 1.0 };
         }
         // Candidate m's offsets from the first centre, per box width.
         const AT: [[(f64, f64); 4]; 4] = {

@@ -14,7 +14,7 @@
 //! triangle of two to four rows takes all its rows in one chunk (`SmallBox`).
 
 use super::clip::GUARD_BAND;
-use super::setup::RasterTriangle;
+use super::setup::{is_top_left, RasterTriangle};
 use super::triangles::TriangleList;
 use super::SUBPIXEL_ONE;
 use crate::image::MAX_IMAGE_SIDE;
@@ -97,8 +97,7 @@ impl Spans {
             let (dx, dy) = (t.x[TO[l]] - ax, t.y[TO[l]] - ay);
             row[l] = dx as i64 * (cy - ay as i64) - dy as i64 * (cx - ax as i64);
             (step_x[l], step_y[l]) = (-(dy as i64) * SUBPIXEL_ONE, dx as i64 * SUBPIXEL_ONE);
-            // 0 on a top edge (dy = 0, dx > 0) or a left one (dy < 0).
-            bias[l] = !((dy == 0) & (dx > 0) | (dy < 0)) as i64;
+            bias[l] = !is_top_left(dx, dy) as i64;
         }
         let edges = |v: [i64; 4]| [v[0], v[1], v[2]];
         Some(Spans { x0, y0, x1, y1, bias: edges(bias), row: edges(row), step_x: edges(step_x), step_y: edges(step_y) })
@@ -270,27 +269,15 @@ crate::shading::lanes::simd_dispatch! {
             // The larger of the extents across and down.
             let extent = extent(t.x).max(extent(t.y));
             if extent <= SMALL_EXTENT {
-                // A box of 2 to 4 rows that fits a chunk at 8 or 4 columns a row: one chunk
-                // for the whole box (one row is a chunk already).
-                let (columns, rows) = (spans.x1 - spans.x0 + 1, spans.y1 - spans.y0 + 1);
-                if (2..=4).contains(&rows) {
-                    let small = SmallBox {
-                        spans: &spans,
-                        origin,
-                        row0: (spans.y0 - rect[1]) as usize * stride,
-                        stride,
-                        z,
-                        dz,
-                        position,
-                    };
-                    if rows == 2 && columns <= 8 {
-                        small.depth_test::<8>(depth, visible);
-                        continue;
+                let width = SmallBox::width(spans.x1 - spans.x0 + 1, spans.y1 - spans.y0 + 1);
+                if width.is_some() {
+                    let row0 = (spans.y0 - rect[1]) as usize * stride;
+                    let small = SmallBox { spans: &spans, origin, row0, stride, z, dz, position };
+                    match width {
+                        Some(8) => small.depth_test::<8>(depth, visible),
+                        _ => small.depth_test::<4>(depth, visible),
                     }
-                    if columns <= 4 {
-                        small.depth_test::<4>(depth, visible);
-                        continue;
-                    }
+                    continue;
                 }
                 narrow_rows!(f32);
                 continue;
@@ -333,6 +320,17 @@ struct SmallBox<'a> {
 }
 
 impl SmallBox<'_> {
+    /// The columns a row takes in the chunk for a small triangle's box of `columns` × `rows`
+    /// pixels: 8 for two rows, 4 for up to four; `None` for one row (a chunk already) or a box
+    /// too big for one chunk.
+    fn width(columns: u32, rows: u32) -> Option<usize> {
+        match rows {
+            2 if columns <= 8 => Some(8),
+            2..=4 if columns <= 4 => Some(4),
+            _ => None,
+        }
+    }
+
     #[inline(always)]
     fn depth_test<const W: usize>(&self, depth: &mut [f32], visible: &mut [u32]) {
         const { assert!((W == 4 || W == 8) && DEPTH_CHUNK == 16) };
@@ -591,6 +589,25 @@ mod tests {
         }
     }
 
+    /// Rasterizes `triangles` over `rect` into `vis` and checks its visible triangles and the
+    /// depths' bits against [`reference`]; the visible triangles, row by row.
+    fn assert_rasterizes_as_reference(
+        vis: &mut TileVisibility,
+        triangles: &[RasterTriangle],
+        rect: [u32; 4],
+    ) -> Vec<u32> {
+        let list: Vec<u32> = (0..triangles.len() as u32).collect();
+        vis.rasterize_into(triangles, &list, rect);
+        let (depth, visible) = reference(triangles, rect);
+        let width = vis.width as usize;
+        let got_visible: Vec<u32> = vis.rows().flatten().copied().collect();
+        let got_depth: Vec<u32> =
+            vis.depth.chunks_exact(vis.stride).flat_map(|row| &row[..width]).map(|z| z.to_bits()).collect();
+        assert_eq!(got_visible, visible, "visible triangles over {rect:?}");
+        assert_eq!(got_depth, depth.iter().map(|z| z.to_bits()).collect::<Vec<_>>(), "depths over {rect:?}");
+        visible
+    }
+
     /// Few-pixel triangles of two to four rows take their whole box in one chunk: the same
     /// depths and visible triangles as pixel by pixel, over rectangles of every width up to a
     /// chunk and beyond (boxes at a row's end read the chunk from further left).
@@ -607,29 +624,17 @@ mod tests {
             let mut v = || Vec4::new(cx + rng.range(0.0, sx), cy + rng.range(0.0, sy), rng.range(-1.0, 1.0), 1.0);
             setup_triangle([v(), v(), v()], &d, n, &mut triangles);
         }
-        let list: Vec<u32> = (0..triangles.len() as u32).collect();
         let mut vis = TileVisibility::default();
         let mut one_chunk = 0;
         for width in [1, 2, 3, 5, 8, 13, 16, 17, 30, 64, 96] {
             let rect = [96 - width, 0, 95, 63];
             for t in &triangles {
                 let Some(s) = Spans::new(t, rect) else { continue };
-                let (columns, rows) = (s.x1 - s.x0 + 1, s.y1 - s.y0 + 1);
                 let extent = |v: [i32; 3]| *v.iter().max().unwrap() as i64 - *v.iter().min().unwrap() as i64;
                 let small = extent(t.x).max(extent(t.y)) <= SMALL_EXTENT;
-                one_chunk += (small && (2..=4).contains(&rows) && (columns <= 4 || rows == 2 && columns <= 8)) as usize;
+                one_chunk += (small && SmallBox::width(s.x1 - s.x0 + 1, s.y1 - s.y0 + 1).is_some()) as usize;
             }
-            vis.rasterize_into(triangles.as_slice(), &list, rect);
-            let (depth, visible) = reference(&triangles, rect);
-            let got_visible: Vec<u32> = vis.rows().flatten().copied().collect();
-            let got_depth: Vec<u32> = vis
-                .depth
-                .chunks_exact(vis.stride)
-                .flat_map(|row| &row[..width as usize])
-                .map(|z| z.to_bits())
-                .collect();
-            assert_eq!(got_visible, visible, "visible triangles over {rect:?}");
-            assert_eq!(got_depth, depth.iter().map(|z| z.to_bits()).collect::<Vec<_>>(), "depths over {rect:?}");
+            assert_rasterizes_as_reference(&mut vis, &triangles, rect);
         }
         assert!(one_chunk > 4000, "the one-chunk boxes are tested ({one_chunk})");
     }
@@ -648,24 +653,12 @@ mod tests {
                 || Vec4::new(cx + rng.range(-size, size), cy + rng.range(-size, size), rng.range(-1.0, 1.0), 1.0);
             setup_triangle([v(), v(), v()], &d, n as u32, &mut triangles);
         }
-        let list: Vec<u32> = (0..triangles.len() as u32).collect();
         let mut vis = TileVisibility::default();
         let mut covered = 0;
         // Widths below, at and above whole chunks; a buffer reused across sizes.
         for rect in [[0, 0, 63, 63], [64, 0, 99, 63], [3, 64, 3, 79], [10, 5, 16, 30], [20, 20, 35, 41], [30, 1, 46, 9]]
         {
-            vis.rasterize_into(triangles.as_slice(), &list, rect);
-            let (depth, visible) = reference(&triangles, rect);
-            let width = vis.width as usize;
-            let got_visible: Vec<u32> = vis.rows().flatten().copied().collect();
-            let got_depth: Vec<f32> =
-                vis.depth.chunks_exact(vis.stride).flat_map(|row| &row[..width]).copied().collect();
-            assert_eq!(got_visible, visible, "visible triangles over {rect:?}");
-            assert_eq!(
-                got_depth.iter().map(|z| z.to_bits()).collect::<Vec<_>>(),
-                depth.iter().map(|z| z.to_bits()).collect::<Vec<_>>(),
-                "depths over {rect:?}"
-            );
+            let visible = assert_rasterizes_as_reference(&mut vis, &triangles, rect);
             covered += visible.iter().filter(|&&t| t != NO_TRIANGLE).count();
         }
         assert!(covered > 3000, "the triangles should cover most of the rectangles ({covered} pixels)");

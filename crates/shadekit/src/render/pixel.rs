@@ -146,15 +146,24 @@ impl SetUp<'_> {
         attribute_plane(&self.weights, self.bary, self.idx, get)
     }
 
-    /// The planes of the draw's view-space positions, normals and vertex colours, where it
-    /// keeps them.
-    fn vertex_planes(&self) -> [Option<Plane<Vec3>>; 3] {
-        let out = &self.verts.out;
-        [
-            (!out.view_position.is_empty()).then(|| self.plane(|i| out.view_position[i])),
-            out.view_normal.as_deref().map(|n| self.plane(|i| n[i])),
-            self.verts.base_color.as_deref().map(|c| self.plane(|i| c[i])),
-        ]
+    // The planes of the draw's view-space positions, normals and vertex colours, where it keeps
+    // them. Inline, each on its own: returned together as an array from a call, they went
+    // through the stack, and reloading them cost the set-ups 2–4 % of a big mesh's frame.
+
+    #[inline(always)]
+    fn position_plane(&self) -> Option<Plane<Vec3>> {
+        let positions = &self.verts.out.view_position;
+        (!positions.is_empty()).then(|| self.plane(|i| positions[i]))
+    }
+
+    #[inline(always)]
+    fn normal_plane(&self) -> Option<Plane<Vec3>> {
+        self.verts.out.view_normal.as_deref().map(|n| self.plane(|i| n[i]))
+    }
+
+    #[inline(always)]
+    fn color_plane(&self) -> Option<Plane<Vec3>> {
+        self.verts.base_color.as_deref().map(|c| self.plane(|i| c[i]))
     }
 
     /// −1 on back faces: the normal is flipped.
@@ -221,7 +230,7 @@ impl Prepared<'_> {
         let draw = s.draw;
         debug_assert!(!self.mode_lit_per_pixel(draw.mode) && draw.mode != Mode::Gouraud);
         let needs_face = draw.mode == Mode::Flat || draw.mode == Mode::Unlit && s.verts.out.view_normal.is_none();
-        let [position, normal, color] = s.vertex_planes();
+        let (position, normal, color) = (s.position_plane(), s.normal_plane(), s.color_plane());
         TriangleShader {
             draw,
             material: &self.materials[draw.material],
@@ -244,13 +253,8 @@ impl Prepared<'_> {
             return self.batched_gouraud(&s, material);
         }
         debug_assert!(self.mode_lit_per_pixel(draw.mode));
-        // The planes made here rather than by `SetUp::vertex_planes`, whose array, returned
-        // through the stack, the set-up waited on reloading (3 % of a sphere-1m frame).
-        let out = &verts.out;
-        debug_assert!(!out.view_position.is_empty(), "per-pixel lit draws keep their view positions");
-        let position = s.plane(|i| out.view_position[i]);
-        let normal = out.view_normal.as_deref().map(|n| s.plane(|i| n[i]));
-        let color = verts.base_color.as_deref().map(|c| s.plane(|i| c[i]));
+        let position = s.position_plane().expect("per-pixel lit draws keep their view positions");
+        let (normal, color) = (s.normal_plane(), s.color_plane());
         let flat = draw.mode == Mode::Flat || normal.is_none();
         let planes = BatchedPlanes::Lit(LitTriangle {
             divisor: s.divisor,
@@ -278,11 +282,8 @@ impl Prepared<'_> {
     #[inline(always)]
     fn batched_gouraud<'a>(&self, s: &SetUp<'a>, material: &'a SurfaceMaterial) -> BatchedTriangle<'a> {
         let (draw, verts) = (s.draw, s.verts);
-        // The geometry only the AOVs and float layers read (a colour-only frame keeps none);
-        // the vertex colours are in the vertex lighting already.
-        let out = &verts.out;
-        let position = (!out.view_position.is_empty()).then(|| s.plane(|i| out.view_position[i]));
-        let normal = out.view_normal.as_deref().map(|n| s.plane(|i| n[i]));
+        // The geometry only the AOVs and float layers read (a colour-only frame keeps none).
+        let (position, normal) = (s.position_plane(), s.normal_plane());
         let per_vertex = if s.t.back_facing() { &verts.gouraud_back } else { &verts.gouraud_front };
         let g = per_vertex.as_ref().expect("gouraud results for the drawn side");
         // A frame that is only the colour image (the draw keeps no positions then) reads the
