@@ -261,7 +261,7 @@ crate::shading::lanes::simd_dispatch! {
                         let edge = |k: usize, i: $f| e[k] + step_x[k] * i >= bias[k];
                         let inside = |i: i32| edge(0, i as $f) & edge(1, i as $f) & edge(2, i as $f);
                         let columns = RowRun { row, first: origin, last, origin, z_row, dz, position };
-                        depth_test_columns(depth, visible, &columns, inside);
+                        depth_test_columns(depth, visible, &columns, stride, inside);
                     });
                 }};
             }
@@ -294,7 +294,7 @@ crate::shading::lanes::simd_dispatch! {
                 let (row, z_row) = row_depth(py, e);
                 let (first, last) = (origin + lo as usize, origin + hi as usize);
                 let columns = RowRun { row, first, last, origin, z_row, dz, position };
-                depth_test_columns(depth, visible, &columns, |_| true);
+                depth_test_columns(depth, visible, &columns, stride, |_| true);
             });
         }
     }
@@ -392,14 +392,25 @@ struct RowRun {
 }
 
 /// The depth test of the columns of `r` that `covered` accepts (given their offset from the
-/// box's origin), in whole chunks of the row with the other pixels masked off: branch-free over
-/// fixed-size arrays, so each chunk is a few vector instructions. Offsets are i32 and converted
-/// from there, because without AVX-512 there is no vector conversion from i64.
+/// box's origin), in whole chunks from the first column on, with the other pixels masked off:
+/// branch-free over fixed-size arrays, so each chunk is a few vector instructions. A chunk
+/// starts at any column (a span of up to `DEPTH_CHUNK` pixels is one chunk wherever it lies;
+/// aligned chunks took two for most of them); the last one, where it would run past the row's
+/// `stride`, ends at the row's end instead, testing again some pixels the one before it took,
+/// which changes nothing (they pass with the depth they were given, or fail again). Offsets are
+/// i32 and converted from there, because without AVX-512 there is no vector conversion from i64.
 #[inline(always)]
-fn depth_test_columns(depth: &mut [f32], visible: &mut [u32], r: &RowRun, covered: impl Fn(i32) -> bool) {
+fn depth_test_columns(
+    depth: &mut [f32],
+    visible: &mut [u32],
+    r: &RowRun,
+    stride: usize,
+    covered: impl Fn(i32) -> bool,
+) {
     // Tile columns are below 2^16, so these fit an i32.
     let (first, last) = ((r.first - r.origin) as i32, (r.last - r.origin) as i32);
-    for c in (r.first / DEPTH_CHUNK * DEPTH_CHUNK..=r.last).step_by(DEPTH_CHUNK) {
+    for c in (r.first..=r.last).step_by(DEPTH_CHUNK) {
+        let c = c.min(stride - DEPTH_CHUNK);
         let at = r.row + c..r.row + c + DEPTH_CHUNK;
         let d: &mut [f32; DEPTH_CHUNK] = (&mut depth[at.clone()]).try_into().expect("a whole chunk");
         let v: &mut [u32; DEPTH_CHUNK] = (&mut visible[at]).try_into().expect("a whole chunk");
