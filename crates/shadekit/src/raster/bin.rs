@@ -11,21 +11,34 @@ use super::triangles::{Chunked, TriangleList};
 use super::TILE_SIZE;
 use rayon::prelude::*;
 
+/// The one tile the triangle's pixel bounds lie in, where they lie in one (most triangles of a
+/// big mesh do).
+#[inline(always)]
+fn one_tile(t: &RasterTriangle, tiles_x: u32, tiles_y: u32) -> Option<u32> {
+    let [x0, y0, x1, y1] = t.bounds();
+    let (tx0, ty0) = (x0 / TILE_SIZE, y0 / TILE_SIZE);
+    let one = (tx0, ty0) == ((x1 / TILE_SIZE).min(tiles_x - 1), (y1 / TILE_SIZE).min(tiles_y - 1));
+    one.then_some(ty0 * tiles_x + tx0)
+}
+
 /// Calls `f(tile index)` for each tile of the image the triangle's pixel bounds touch, row by row.
 #[inline]
 fn for_each_tile(t: &RasterTriangle, tiles_x: u32, tiles_y: u32, mut f: impl FnMut(usize)) {
-    let [x0, y0, x1, y1] = t.bounds();
-    // Most triangles of a big mesh lie in one tile: that one without the loops.
-    let (tx0, ty0) = (x0 / TILE_SIZE, y0 / TILE_SIZE);
-    if (tx0, ty0) == ((x1 / TILE_SIZE).min(tiles_x - 1), (y1 / TILE_SIZE).min(tiles_y - 1)) {
-        return f((ty0 * tiles_x + tx0) as usize);
+    // A triangle in one tile without the loops.
+    if let Some(tile) = one_tile(t, tiles_x, tiles_y) {
+        return f(tile as usize);
     }
+    let [x0, y0, x1, y1] = t.bounds();
+    let (tx0, ty0) = (x0 / TILE_SIZE, y0 / TILE_SIZE);
     for ty in ty0..=(y1 / TILE_SIZE).min(tiles_y - 1) {
         for tx in tx0..=(x1 / TILE_SIZE).min(tiles_x - 1) {
             f((ty * tiles_x + tx) as usize);
         }
     }
 }
+
+/// Marks a triangle whose bounds touch more than one tile.
+const MANY_TILES: u32 = u32::MAX;
 
 pub struct Bins {
     pub tiles_x: u32,
@@ -55,21 +68,34 @@ impl Bins {
             .par_iter()
             .enumerate()
             .map(|(c, chunk)| {
+                // The first pass keeps each triangle's one tile (or MANY_TILES), so that the
+                // second does not find most triangles' bounds again.
                 let mut start = vec![0u32; tiles + 1];
+                let mut one = Vec::with_capacity(chunk.len());
                 for t in chunk {
-                    for_each_tile(t, tiles_x, tiles_y, |tile| start[tile + 1] += 1);
+                    let tile = one_tile(t, tiles_x, tiles_y);
+                    match tile {
+                        Some(tile) => start[tile as usize + 1] += 1,
+                        None => for_each_tile(t, tiles_x, tiles_y, |tile| start[tile + 1] += 1),
+                    }
+                    one.push(tile.unwrap_or(MANY_TILES));
                 }
                 for tile in 0..tiles {
                     start[tile + 1] += start[tile];
                 }
                 let mut next = start.clone();
                 let mut ids = vec![0u32; start[tiles] as usize];
-                for (i, t) in chunk.iter().enumerate() {
+                let mut add = |tile: usize, id: u32| {
+                    ids[next[tile] as usize] = id;
+                    next[tile] += 1;
+                };
+                for (i, (t, &tile)) in chunk.iter().zip(&one).enumerate() {
                     let id = Chunked::id(c, i);
-                    for_each_tile(t, tiles_x, tiles_y, |tile| {
-                        ids[next[tile] as usize] = id;
-                        next[tile] += 1;
-                    });
+                    if tile != MANY_TILES {
+                        add(tile as usize, id);
+                    } else {
+                        for_each_tile(t, tiles_x, tiles_y, |tile| add(tile, id));
+                    }
                 }
                 (ids, start)
             })
