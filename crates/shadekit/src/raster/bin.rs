@@ -58,6 +58,12 @@ impl Bins {
 
     /// The bins of set-up's chunks, built in parallel.
     pub fn from_chunks(triangles: &Chunked, width: u32, height: u32) -> Bins {
+        Self::from_chunks_into(triangles, width, height, Vec::new())
+    }
+
+    /// [`Self::from_chunks`] into the memory of an earlier frame's `lists` (allocating a list
+    /// per tile was a quarter of a small mesh's binning).
+    pub fn from_chunks_into(triangles: &Chunked, width: u32, height: u32, mut lists: Vec<Vec<u32>>) -> Bins {
         let tiles_x = width.div_ceil(TILE_SIZE);
         let tiles_y = height.div_ceil(TILE_SIZE);
         let tiles = (tiles_x * tiles_y) as usize;
@@ -100,17 +106,14 @@ impl Bins {
                 (ids, start)
             })
             .collect();
-        let lists = (0..tiles)
-            .into_par_iter()
-            .map(|tile| {
-                let len = sorted.iter().map(|(_, s)| (s[tile + 1] - s[tile]) as usize).sum();
-                let mut list = Vec::with_capacity(len);
-                for (ids, start) in &sorted {
-                    list.extend_from_slice(&ids[start[tile] as usize..start[tile + 1] as usize]);
-                }
-                list
-            })
-            .collect();
+        lists.resize_with(tiles, Vec::new);
+        let merge = |(tile, list): (usize, &mut Vec<u32>)| {
+            list.clear();
+            for (ids, start) in &sorted {
+                list.extend_from_slice(&ids[start[tile] as usize..start[tile + 1] as usize]);
+            }
+        };
+        lists.par_iter_mut().enumerate().for_each(merge);
         Bins { tiles_x, tiles_y, lists }
     }
 
@@ -154,6 +157,11 @@ mod tests {
         let chunked = Chunked::new(chunks);
         let serial = Bins::new(&chunked, 300, 200);
         assert_eq!(Bins::from_chunks(&chunked, 300, 200).lists, serial.lists);
+        // Into an earlier frame's lists, of another size and other contents: the same lists.
+        let stale = vec![vec![7, 8, 9]; 50];
+        assert_eq!(Bins::from_chunks_into(&chunked, 300, 200, stale).lists, serial.lists);
+        let fewer = vec![vec![1]; 3];
+        assert_eq!(Bins::from_chunks_into(&chunked, 300, 200, fewer).lists, serial.lists);
         // And the same triangles as one slice bin to the same tiles (ids differ: slice indices).
         let by_index = Bins::new(&flat, 300, 200);
         let sizes = |b: &Bins| b.lists.iter().map(Vec::len).collect::<Vec<_>>();

@@ -88,11 +88,14 @@ pub struct GeometryPass {
 pub struct Recycled {
     chunks: Vec<Vec<RasterTriangle>>,
     vertices: Vec<DrawVertices>,
+    /// The bins' tile lists.
+    pub tile_lists: Vec<Vec<u32>>,
 }
 
 impl GeometryPass {
-    pub fn recycle(self) -> Recycled {
-        Recycled { chunks: self.triangles.into_empty_chunks(), vertices: self.vertices }
+    /// This frame's buffers for the next, with the bins' `tile_lists`.
+    pub fn recycle(self, tile_lists: Vec<Vec<u32>>) -> Recycled {
+        Recycled { chunks: self.triangles.into_empty_chunks(), vertices: self.vertices, tile_lists }
     }
 }
 
@@ -318,7 +321,7 @@ impl Prepared<'_> {
     /// this frame reuses (a frame of a big mesh would otherwise allocate, fault in and free its
     /// size in memory each time). `keep_geometry`: as for [`Self::vertex_stage`].
     pub fn geometry_pass(&self, recycled: Recycled, keep_geometry: bool) -> GeometryPass {
-        let Recycled { chunks: mut recycled, mut vertices } = recycled;
+        let Recycled { chunks: mut recycled, mut vertices, .. } = recycled;
         vertices.resize_with(self.draws.len(), DrawVertices::default);
         self.draws.par_iter().zip(&mut vertices).for_each(|(d, v)| self.vertex_stage(d, keep_geometry, v));
         // Set-up work in chunks of `chunk` triangles in (draw, triangle) order, a chunk spanning

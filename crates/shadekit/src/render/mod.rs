@@ -54,7 +54,8 @@ pub struct Renderer<'s> {
     prepared: Prepared<'s>,
     options: RenderOptions,
     pool: Option<rayon::ThreadPool>,
-    /// The last frame's vertex outputs and raster-triangle chunks, for the next frame to reuse.
+    /// The last frame's vertex outputs, raster-triangle chunks and tile lists, for the next
+    /// frame to reuse.
     recycled: Mutex<geometry_pass::Recycled>,
 }
 
@@ -304,9 +305,10 @@ impl<'s> Renderer<'s> {
     fn render_frame(&self, frame: &mut Frame) {
         let p = &self.prepared;
         let w = p.width as usize;
-        let recycled = std::mem::take(&mut *lock(&self.recycled));
+        let mut recycled = std::mem::take(&mut *lock(&self.recycled));
+        let tile_lists = std::mem::take(&mut recycled.tile_lists);
         let pass = p.geometry_pass(recycled, !self.colour_only());
-        let bins = Bins::from_chunks(&pass.triangles, p.width, p.height);
+        let bins = Bins::from_chunks_into(&pass.triangles, p.width, p.height, tile_lists);
         self.reset_frame(frame);
         // A band is one row of tiles: a contiguous run of image rows in every buffer, so the
         // bands render in parallel straight into the frame.
@@ -369,7 +371,7 @@ impl<'s> Renderer<'s> {
         });
         let non_finite: Vec<Vec<(u32, u32)>> =
             non_finite.into_iter().map(|m| m.into_inner().unwrap_or_else(|e| e.into_inner())).collect();
-        *lock(&self.recycled) = pass.recycle();
+        *lock(&self.recycled) = pass.recycle(bins.lists);
         for pixel in non_finite.into_iter().flatten() {
             frame.report.non_finite_pixels += 1;
             if frame.report.non_finite_examples.len() < 16 {
