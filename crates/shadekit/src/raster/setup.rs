@@ -324,7 +324,12 @@ fn push_covering(
     // A triangle smaller than a few pixels often covers no pixel centre at all (most of a
     // million-triangle mesh seen small): testing its few candidates here keeps it out of the
     // frame's memory, the bins and the tiles.
-    if centre_count(bounds) <= SMALL_BOX_CENTRES && !covers_a_centre(c.x, c.y, bounds) {
+    let count = centre_count(bounds);
+    if count == 1 {
+        if !covers_centre(c.x, c.y, bounds[0], bounds[1]) {
+            return;
+        }
+    } else if count <= SMALL_BOX_CENTRES && !covers_a_centre(c.x, c.y, bounds) {
         return;
     }
     debug_assert!(triangle <= TRIANGLE_MASK);
@@ -390,6 +395,19 @@ fn fan_piece_bary(original: [Vec4; 3], piece: usize) -> [Vec3; 3] {
         // Set-up made the piece from this very polygon.
         _ => unreachable!("a clipped triangle's piece {piece} is not in its polygon"),
     }
+}
+
+/// Whether the triangle of corners `x`, `y` covers the centre of pixel (`px`, `py`): the three
+/// edge functions there at least their fill-rule bias, in exact integers.
+#[inline(always)]
+fn covers_centre(x: [i32; 3], y: [i32; 3], px: i64, py: i64) -> bool {
+    let (cx, cy) = (px * SUBPIXEL_ONE + SUBPIXEL_ONE / 2, py * SUBPIXEL_ONE + SUBPIXEL_ONE / 2);
+    let edge = |a: usize, b: usize| {
+        let (ax, ay) = (x[a] as i64, y[a] as i64);
+        let (dx, dy) = (x[b] as i64 - ax, y[b] as i64 - ay);
+        dx * (cy - ay) - dy * (cx - ax) >= !is_top_left(dx, dy) as i64
+    };
+    edge(1, 2) & edge(2, 0) & edge(0, 1)
 }
 
 /// Bounding boxes holding at most this many pixel centres are tested centre by centre.
@@ -568,14 +586,17 @@ mod tests {
     }
 
     /// The branch-free small-box test is the definition, centre by centre, for every box shape
-    /// of up to four centres.
+    /// of up to four centres; so is the one-centre test.
     #[test]
     fn small_boxes_are_tested_centre_by_centre() {
         let mut rng = crate::test_rng::Rng(0xC0FFEE);
-        let (mut kept, mut dropped) = (0, 0);
-        for _ in 0..20_000 {
-            // Vertices within a few pixels of (8, 8), in subpixels, either winding.
-            let mut v = || (8.0 * 256.0 + (rng.next() - 0.5) * 4.0 * 256.0) as i32;
+        let (mut kept, mut dropped, mut one) = (0, 0, 0);
+        for round in 0..40_000 {
+            // Vertices within a few pixels of (8, 8), in subpixels, either winding; every other
+            // time on a half-pixel grid, so that edges pass through pixel centres (the fill
+            // rule's ties).
+            let grid = if round % 2 == 0 { 1 } else { 128 };
+            let mut v = || (8.0 * 256.0 + (rng.next() - 0.5) * 4.0 * 256.0) as i32 / grid * grid;
             let (x, y) = ([v(), v(), v()], [v(), v(), v()]);
             let bounds = centre_bounds(x, y);
             let count = centre_count(bounds);
@@ -591,6 +612,10 @@ mod tests {
                 })
             });
             assert_eq!(covers_a_centre(x, y, bounds), definition, "{x:?} {y:?} over {bounds:?}");
+            if count == 1 {
+                assert_eq!(covers_centre(x, y, x0, y0), definition, "{x:?} {y:?} at {bounds:?}");
+                one += 1;
+            }
             if definition {
                 kept += 1;
             } else {
@@ -598,6 +623,7 @@ mod tests {
             }
         }
         assert!(kept > 1000 && dropped > 1000, "both outcomes are tested ({kept} kept, {dropped} dropped)");
+        assert!(one > 1000, "one-centre boxes are tested ({one})");
     }
 
     #[test]
