@@ -57,6 +57,8 @@ pub struct Renderer<'s> {
     /// The last frame's vertex outputs, raster-triangle chunks and tile lists, for the next
     /// frame to reuse.
     recycled: Mutex<geometry_pass::Recycled>,
+    /// Whether every draw's pixels go through the lit batches (lit per pixel, or Gouraud).
+    all_batched: bool,
 }
 
 /// Renders `scene` once.
@@ -228,7 +230,8 @@ impl<'s> Renderer<'s> {
             ),
             None => None,
         };
-        Ok(Renderer { prepared, options, pool, recycled: Default::default() })
+        let all_batched = prepared.draws.iter().all(|d| prepared.mode_batched(d.mode));
+        Ok(Renderer { prepared, options, pool, recycled: Default::default(), all_batched })
     }
 
     pub fn width(&self) -> u32 {
@@ -416,9 +419,14 @@ impl<'s> Renderer<'s> {
             return;
         }
         vis.rasterize_into(&pass.triangles, list, rect);
+        // Where every draw is batched, each run is queued as it is found, without the lookup of
+        // its triangle's draw.
+        let all_batched = self.all_batched;
         shaders.clear();
         shader_of.clear();
-        shader_of.resize(list.len(), UNSEEN);
+        if !all_batched {
+            shader_of.resize(list.len(), UNSEEN);
+        }
         queued.clear();
         let reported = non_finite.len();
         // Runs of pixels of one triangle (or of none) along each row. The background and the
@@ -436,6 +444,11 @@ impl<'s> Renderer<'s> {
                 let x0 = rect[0] + x as u32;
                 if id == NO_TRIANGLE {
                     fill_background(band, (py - band.y0) as usize * stride + x0 as usize, run);
+                    continue;
+                }
+                if all_batched {
+                    let (x, y) = ((x0 - rect[0]) as u8, (py - rect[1]) as u8);
+                    queued.push(QueuedRun { position: id, x, y, count: run as u8 });
                     continue;
                 }
                 let shader = &mut shader_of[id as usize];

@@ -317,7 +317,11 @@ impl Prepared<'_> {
     /// Gouraud: set up by [`Self::batched_triangle`]) rather than being finished where they are
     /// found ([`Self::triangle_shader`]), known without setting its shading up.
     pub fn is_batched(&self, pass: &GeometryPass, id: u32) -> bool {
-        let mode = self.draws[pass.triangles.get(id).draw as usize].mode;
+        self.mode_batched(self.draws[pass.triangles.get(id).draw as usize].mode)
+    }
+
+    /// Whether the pixels of a draw in `mode` go through a [`LitBatch`].
+    pub fn mode_batched(&self, mode: Mode) -> bool {
         self.mode_lit_per_pixel(mode) || mode == Mode::Gouraud
     }
 
