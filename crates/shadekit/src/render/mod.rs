@@ -446,25 +446,25 @@ impl<'s> Renderer<'s> {
                     fill_background(band, (py - band.y0) as usize * stride + x0 as usize, run);
                     continue;
                 }
-                if all_batched {
-                    let (x, y) = ((x0 - rect[0]) as u8, (py - rect[1]) as u8);
-                    queued.push(QueuedRun { position: id, x, y, count: run as u8 });
-                    continue;
-                }
-                let shader = &mut shader_of[id as usize];
-                if *shader == UNSEEN {
-                    *shader = if p.is_batched(pass, list[id as usize]) {
-                        BATCHED
-                    } else {
-                        shaders.push(p.triangle_shader(pass, list[id as usize]));
-                        shaders.len() as u32 - 1
-                    };
-                }
-                if *shader == BATCHED {
+                let shader = if all_batched {
+                    BATCHED
+                } else {
+                    let shader = &mut shader_of[id as usize];
+                    if *shader == UNSEEN {
+                        *shader = if p.is_batched(pass, list[id as usize]) {
+                            BATCHED
+                        } else {
+                            shaders.push(p.triangle_shader(pass, list[id as usize]));
+                            shaders.len() as u32 - 1
+                        };
+                    }
+                    *shader
+                };
+                if shader == BATCHED {
                     let (x, y) = ((x0 - rect[0]) as u8, (py - rect[1]) as u8);
                     queued.push(QueuedRun { position: id, x, y, count: run as u8 });
                 } else {
-                    let shader = &shaders[*shader as usize];
+                    let shader = &shaders[shader as usize];
                     for px in x0..x0 + run as u32 {
                         let sample = p.unlit_sample(shader, px, py);
                         self.write_sample(px, py, &sample, band, non_finite);
