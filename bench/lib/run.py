@@ -8,6 +8,12 @@ the llvmpipe peer (lib/llvmpipe_peer.py, one process for the run), the three.js 
 at least T ms of them), then timed frames, median reported; a frame is the render plus the read-back of the 8-bit image to memory;
 scene load/upload/first-frame times are reported apart. At 512x512 every renderer's last frame is
 saved under bench/out/pictures/ and compared with shadekit's.
+
+shadekit (both thread counts) and llvmpipe are measured in R rounds per case, one after the other
+in each round (R = 3 by default), and each one's time is the median of its rounds' medians: the
+machine's speed drifts over seconds (bench/NOTES.md), and rounds taken in turn give the shadekit
+and llvmpipe times of a case the same drift. three.js/SwiftShader is measured once per case (its
+frames take up to seconds, and its ratio is far from the target).
 """
 
 import argparse
@@ -34,6 +40,8 @@ RESULTS = BENCH / "results"
 SIZES = {"512": (512, 512), "1080": (1920, 1080), "4k": (3840, 2160)}
 SIZE_ALIASES = {"512x512": "512", "1080p": "1080", "1920x1080": "1080", "2160": "4k", "2160p": "4k", "3840x2160": "4k", "4K": "4k"}
 RENDERERS = ["shadekit", "shadekit-1", "llvmpipe", "threejs"]
+# Measured in rounds, taken in turn (three.js once per case).
+ROUNDED = ["shadekit", "shadekit-1", "llvmpipe"]
 LABELS = {"shadekit": "shadekit", "shadekit-1": "shadekit 1 thr", "llvmpipe": "llvmpipe", "threejs": "three.js/SwiftShader"}
 TIMEOUT_S = 1800  # one renderer on one case
 MIB = 1024 * 1024
@@ -72,6 +80,8 @@ def parse_args(argv):
     ap.add_argument("--warmup-ms", type=int, help="and warm up for at least this long, every renderer (default 500; "
                     "--quick 200): on a virtual machine a second thread can take tens of frames to be woken "
                     "as fast as in the steady state")
+    ap.add_argument("--rounds", type=int, help="rounds of shadekit and llvmpipe per case, taken in turn; each one's time is "
+                    "the median of its rounds' medians (default 3; --quick 1)")
     ap.add_argument("--cli-runs", type=int, default=20, help="runs of the whole `shadekit render` CLI to time (0: skip; default 20)")
     ap.add_argument("--no-build", action="store_true", help="use target/release/shadekit as it is (or $SHADEKIT)")
     ap.add_argument("--no-pictures", action="store_true", help="skip saving and comparing the 512x512 frames")
@@ -83,8 +93,9 @@ def parse_args(argv):
     a.frames = a.frames if a.frames is not None else (5 if a.quick else 20)
     a.warmup = a.warmup if a.warmup is not None else (1 if a.quick else 3)
     a.warmup_ms = a.warmup_ms if a.warmup_ms is not None else (200 if a.quick else 500)
-    if a.frames < 1 or a.warmup < 0 or a.warmup_ms < 0:
-        ap.error("--frames must be >= 1, --warmup and --warmup-ms >= 0")
+    a.rounds = a.rounds if a.rounds is not None else (1 if a.quick else 3)
+    if a.frames < 1 or a.warmup < 0 or a.warmup_ms < 0 or a.rounds < 1:
+        ap.error("--frames and --rounds must be >= 1, --warmup and --warmup-ms >= 0")
     a.renderers = split(a.renderers) or list(RENDERERS)
     for r in a.renderers:
         if r not in RENDERERS:
@@ -104,7 +115,7 @@ def parse_args(argv):
             a.sizes.append((w, h))
     # Only the full, default run writes bench/results/ (what the README quotes); anything else
     # goes to bench/out/ unless --results says otherwise.
-    a.canonical = not (a.scenes or a.sizes_given or a.quick) and a.renderers == RENDERERS and (a.frames, a.warmup, a.warmup_ms) == (20, 3, 500)
+    a.canonical = not (a.scenes or a.sizes_given or a.quick) and a.renderers == RENDERERS and (a.frames, a.warmup, a.warmup_ms, a.rounds) == (20, 3, 500, 3)
     return a
 
 
@@ -399,6 +410,10 @@ def fmt_ratio(x):
     return "—" if x is None else f"{x:.2f}×"
 
 
+def fmt_range(xs):
+    return "—" if not xs else f"{min(xs):.2f}–{max(xs):.2f}×"
+
+
 def fmt_tris(n):
     return f"{n / 1e6:.2f} M" if n >= 1e6 else f"{n / 1e3:.1f} k" if n >= 1e3 else str(n)
 
@@ -407,18 +422,25 @@ def tables(res):
     lines = []
     base = res.get("shadekit_baseline_rss_bytes") or 0
     lines.append("| scene | size | triangles | shadekit ms | shadekit 1 thr ms | llvmpipe ms | three.js/SwiftShader ms "
-                 "| llvmpipe ÷ shadekit | swiftshader ÷ shadekit | 1→N speed-up |")
-    lines.append("|---|---|--:|--:|--:|--:|--:|--:|--:|--:|")
+                 "| llvmpipe ÷ shadekit | by round | swiftshader ÷ shadekit | 1→N speed-up |")
+    lines.append("|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|")
     for c in res["cases"]:
         sk, sk1, lp, tj = (c.get(k) for k in ["shadekit", "shadekit-1", "llvmpipe", "threejs"])
         tj_cell = "n/a¹" if c["shading"] == "gouraud" and "threejs" in res["settings"]["renderers"] else fmt_ms(tj)
         lines.append(f"| {c['scene']} | {c['width']}×{c['height']} | {fmt_tris(c['triangles'])} | {fmt_ms(sk)} | {fmt_ms(sk1)} "
-                     f"| {fmt_ms(lp)} | {tj_cell} | {fmt_ratio(ratio(lp, sk))} | {fmt_ratio(ratio(tj, sk))} "
+                     f"| {fmt_ms(lp)} | {tj_cell} | {fmt_ratio(ratio(lp, sk))} | {fmt_range(round_ratios(lp, sk))} "
+                     f"| {fmt_ratio(ratio(tj, sk))} "
                      f"| {fmt_ratio(ratio(sk1, sk))} |")
     threads = next((c["shadekit"].get("threads") for c in res["cases"] if c.get("shadekit") and "threads" in c["shadekit"]), None)
     lines.append("")
-    lines.append(f"Median ms per frame (render + read-back of the 8-bit image), {res['settings']['frames']} frames after "
-                 f"{res['settings']['warmup']} warm-up (and at least {res['settings'].get('warmup_ms', 0)} ms of warm-up frames). shadekit = all threads ({threads}); ratios > 1× mean shadekit is faster.")
+    st = res["settings"]
+    rounds = st.get("rounds", 1)
+    lines.append(f"Median ms per frame (render + read-back of the 8-bit image), {st['frames']} frames after "
+                 f"{st['warmup']} warm-up (and at least {st.get('warmup_ms', 0)} ms of warm-up frames). shadekit = all threads ({threads}); ratios > 1× mean shadekit is faster.")
+    if rounds > 1:
+        lines.append(f"shadekit (both columns) and llvmpipe: the median of {rounds} rounds' medians, the rounds taken in turn "
+                     "within each case; \"by round\": the lowest and highest llvmpipe ÷ shadekit of one round's two times "
+                     "(how far the machine moved during the case). three.js/SwiftShader: one round.")
     lines.append("¹ three.js has no Gouraud shading for MeshPhongMaterial: skipped (shadekit draws the native scene with "
                  "`\"shading\": \"gouraud\"`, llvmpipe lights per vertex).")
     lines.append("")
@@ -546,7 +568,7 @@ def measure(a, argv, exe, t_start, phases, t):
         "argv": argv,
         "machine": machine_info(),
         "versions": versions(exe),
-        "settings": {"quick": a.quick, "frames": a.frames, "warmup": a.warmup, "warmup_ms": a.warmup_ms, "renderers": a.renderers,
+        "settings": {"quick": a.quick, "frames": a.frames, "warmup": a.warmup, "warmup_ms": a.warmup_ms, "rounds": a.rounds, "renderers": a.renderers,
                      "sizes": [f"{w}x{h}" for w, h in a.sizes], "scenes": names},
         "peers": {},
         "cases": [],
@@ -586,46 +608,37 @@ def measure(a, argv, exe, t_start, phases, t):
             sk_file = SCENES / s["files"]["shadekit"]
             # Native scenes (the gouraud variants) have no named cameras: their aspect follows --size.
             sk_cam = camera if s["files"]["shadekit"] == s["files"]["threejs"] else None
-            for r in a.renderers:
-                if r == "shadekit":
-                    png = pictures / f"{name}-shadekit.png" if want_png else None
-                    case[r] = shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, a.warmup_ms)
-                    if png:
-                        # The picture from a run of its own, so that the PNG encoder's memory is
-                        # not in the timed run's peak RSS.
-                        shadekit_bench_rss(exe, sk_file, sk_cam, w, h, 1, 0, 0, png=png)
-                    pngs["shadekit"] = png
-                elif r == "shadekit-1":
-                    case[r] = shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, a.warmup_ms, threads=1)
-                elif r == "llvmpipe":
-                    png = pictures / f"{name}-llvmpipe.png" if want_png else None
-                    rep = peers["llvmpipe"].request({"header": str(SCENES / s["files"]["llvmpipe"]), "camera": camera,
-                                                     "width": w, "height": h, "frames": a.frames, "warmup": a.warmup,
-                                                     "warmup_ms": a.warmup_ms, "png": str(png) if png else None})
-                    case[r] = rep if rep.pop("ok") else {"error": rep.get("error")}
-                    pngs["llvmpipe"] = png
-                elif r == "threejs":
-                    if s["files"]["threejs"] is None:
-                        case[r] = None
-                        continue
-                    rep = peers["threejs"].request({"scene": s["files"]["threejs"], "camera": camera, "width": w, "height": h,
-                                                    "frames": a.frames, "warmup": a.warmup, "warmup_ms": a.warmup_ms,
-                                                    "capture": want_png})
-                    if rep.pop("ok"):
-                        image = rep.pop("image", None)
-                        if image:
-                            import base64
-
-                            import numpy as np
-                            from PIL import Image
-
-                            rgba = np.frombuffer(base64.b64decode(image), dtype=np.uint8).reshape(h, w, 4)
-                            png = pictures / f"{name}-threejs.png"
-                            Image.fromarray(np.ascontiguousarray(rgba[:, :, :3]), "RGB").save(png)
-                            pngs["threejs"] = png
-                        case[r] = rep
-                    else:
-                        case[r] = {"error": rep.get("error")}
+            # shadekit and llvmpipe in rounds, taken in turn; the pictures from the first round.
+            rounds = {r: [] for r in a.renderers if r in ROUNDED}
+            for k in range(a.rounds):
+                keep = want_png and k == 0
+                for r in rounds:
+                    if r == "shadekit":
+                        png = pictures / f"{name}-shadekit.png" if keep else None
+                        rounds[r].append(shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, a.warmup_ms))
+                        if png:
+                            # The picture from a run of its own, so that the PNG encoder's memory is
+                            # not in the timed run's peak RSS.
+                            shadekit_bench_rss(exe, sk_file, sk_cam, w, h, 1, 0, 0, png=png)
+                            pngs["shadekit"] = png
+                    elif r == "shadekit-1":
+                        rounds[r].append(shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, a.warmup_ms,
+                                                            threads=1))
+                    elif r == "llvmpipe":
+                        png = pictures / f"{name}-llvmpipe.png" if keep else None
+                        rep = peers["llvmpipe"].request({"header": str(SCENES / s["files"]["llvmpipe"]), "camera": camera,
+                                                         "width": w, "height": h, "frames": a.frames, "warmup": a.warmup,
+                                                         "warmup_ms": a.warmup_ms, "png": str(png) if png else None})
+                        rounds[r].append(rep if rep.pop("ok") else {"error": rep.get("error")})
+                        if png:
+                            pngs["llvmpipe"] = png
+            for r, reports in rounds.items():
+                case[r] = merge_rounds(reports)
+            if "threejs" in a.renderers:
+                case["threejs"] = measure_threejs(peers["threejs"], s["files"]["threejs"], camera, w, h, a, want_png,
+                                                  pictures / f"{name}-threejs.png")
+                if case["threejs"] and case["threejs"].get("picture"):
+                    pngs["threejs"] = case["threejs"].pop("picture")
             check_case(case, res["notes"])
             res["cases"].append(case)
             cells = ", ".join(f"{LABELS[r]} {fmt_ms(case.get(r))}" for r in a.renderers)
@@ -659,6 +672,58 @@ def measure(a, argv, exe, t_start, phases, t):
     log(f"wrote {(dest / 'latest.md').relative_to(ROOT) if dest.is_relative_to(ROOT) else dest / 'latest.md'} "
         f"and latest.json ({phases['total_s']:.0f} s)")
     return 0
+
+
+def measure_threejs(peer, scene, camera, w, h, a, want_png, png):
+    """One case on the three.js peer (None where the scene has no three.js file); with
+    `want_png`, its last frame saved as `png` (named in the report's "picture")."""
+    if scene is None:
+        return None
+    rep = peer.request({"scene": scene, "camera": camera, "width": w, "height": h, "frames": a.frames,
+                        "warmup": a.warmup, "warmup_ms": a.warmup_ms, "capture": want_png})
+    if not rep.pop("ok"):
+        return {"error": rep.get("error")}
+    image = rep.pop("image", None)
+    if image:
+        import base64
+
+        import numpy as np
+        from PIL import Image
+
+        rgba = np.frombuffer(base64.b64decode(image), dtype=np.uint8).reshape(h, w, 4)
+        Image.fromarray(np.ascontiguousarray(rgba[:, :, :3]), "RGB").save(png)
+        rep["picture"] = png
+    return rep
+
+
+def merge_rounds(reports):
+    """One renderer's rounds of a case as one report: the median of the rounds' medians (their
+    list in `rounds_ms`), the extremes of their frames, the highest peak RSS; the rest (set-up
+    times, warm-up frames) from the round whose median is the middle one. An error in any round
+    is the case's result."""
+    for r in reports:
+        if "error" in r:
+            return r
+    medians = [r["median_ms"] for r in reports]
+    middle = sorted(range(len(reports)), key=lambda i: medians[i])[(len(reports) - 1) // 2]
+    merged = dict(reports[middle])
+    merged["median_ms"] = round(statistics.median(medians), 3)
+    merged["rounds_ms"] = medians
+    merged["min_ms"] = min(r["min_ms"] for r in reports)
+    merged["max_ms"] = max(r["max_ms"] for r in reports)
+    rss = [r["peak_rss_bytes"] for r in reports if "peak_rss_bytes" in r]
+    if rss:
+        merged["peak_rss_bytes"] = max(rss)
+    return merged
+
+
+def round_ratios(peer, shadekit):
+    """The peer's time over shadekit's, round by round (the rounds were taken in turn); None
+    without both, or with one round only."""
+    a, b = (x.get("rounds_ms") if x and "error" not in x else None for x in (peer, shadekit))
+    if not a or not b or len(a) != len(b) or len(a) < 2 or not all(b):
+        return None
+    return [x / y for x, y in zip(a, b)]
 
 
 def check_case(case, notes):

@@ -16,17 +16,17 @@ class Options(unittest.TestCase):
     def test_the_default_run_is_the_full_canonical_one(self):
         a = run.parse_args([])
         self.assertTrue(a.canonical)
-        self.assertEqual((a.frames, a.warmup, a.warmup_ms), (20, 3, 500))
+        self.assertEqual((a.frames, a.warmup, a.warmup_ms, a.rounds), (20, 3, 500, 3))
         self.assertEqual(a.sizes, [(512, 512), (1920, 1080), (3840, 2160)])
         self.assertEqual(a.renderers, run.RENDERERS)
 
     def test_a_quick_or_filtered_run_is_not_canonical(self):
         quick = run.parse_args(["--quick"])
         self.assertFalse(quick.canonical)
-        self.assertEqual((quick.frames, quick.warmup, quick.warmup_ms), (5, 1, 200))
+        self.assertEqual((quick.frames, quick.warmup, quick.warmup_ms, quick.rounds), (5, 1, 200, 1))
         self.assertEqual(quick.sizes, [(512, 512), (1920, 1080)])
         for argv in (["--scenes", "bunny"], ["--sizes", "512"], ["--renderers", "shadekit"], ["--frames", "10"],
-                     ["--warmup-ms", "0"]):
+                     ["--warmup-ms", "0"], ["--rounds", "1"]):
             self.assertFalse(run.parse_args(argv).canonical, argv)
 
     def test_sizes_by_name_alias_or_width_by_height(self):
@@ -38,7 +38,8 @@ class Options(unittest.TestCase):
         self.assertEqual(a.renderers, ["shadekit", "threejs"])
 
     def test_bad_options_are_refused_with_status_2(self):
-        for argv in (["--sizes", "big"], ["--renderers", "swiftshader"], ["--frames", "0"], ["--warmup", "-1"]):
+        for argv in (["--sizes", "big"], ["--renderers", "swiftshader"], ["--frames", "0"], ["--warmup", "-1"],
+                     ["--rounds", "0"]):
             with contextlib.redirect_stderr(io.StringIO()) as err, self.assertRaises(SystemExit) as refused:
                 run.parse_args(argv)
             self.assertEqual(refused.exception.code, 2, argv)
@@ -69,15 +70,46 @@ class Ratios(unittest.TestCase):
         self.assertEqual(run.fmt_tris(80), "80")
 
 
+class Rounds(unittest.TestCase):
+    def test_a_renderers_time_is_the_median_of_its_rounds_medians(self):
+        reports = [frame(9.0, min_ms=8.0, max_ms=12.0, prepare_ms=1.0, peak_rss_bytes=5),
+                   frame(5.0, min_ms=4.5, max_ms=6.0, prepare_ms=2.0, peak_rss_bytes=7),
+                   frame(6.0, min_ms=5.5, max_ms=7.0, prepare_ms=3.0, peak_rss_bytes=6)]
+        m = run.merge_rounds(reports)
+        self.assertEqual(m["median_ms"], 6.0)
+        self.assertEqual(m["rounds_ms"], [9.0, 5.0, 6.0])
+        self.assertEqual((m["min_ms"], m["max_ms"], m["peak_rss_bytes"]), (4.5, 12.0, 7))
+        # The other fields from the middle round (6.0 ms), the reports themselves unchanged.
+        self.assertEqual(m["prepare_ms"], 3.0)
+        self.assertEqual(reports[2]["median_ms"], 6.0)
+        self.assertNotIn("rounds_ms", reports[2])
+
+    def test_an_even_number_of_rounds_averages_the_middle_two(self):
+        m = run.merge_rounds([frame(4.0, min_ms=3.0, max_ms=5.0), frame(2.0, min_ms=1.0, max_ms=2.5)])
+        self.assertEqual(m["median_ms"], 3.0)
+
+    def test_an_error_in_any_round_is_the_result(self):
+        self.assertEqual(run.merge_rounds([frame(1.0, min_ms=1.0, max_ms=1.0), {"error": "lost"}]), {"error": "lost"})
+
+    def test_ratios_by_round_pair_the_rounds_taken_together(self):
+        peer, sk = frame(30.0, rounds_ms=[30.0, 24.0, 40.0]), frame(10.0, rounds_ms=[10.0, 12.0, 10.0])
+        self.assertEqual(run.round_ratios(peer, sk), [3.0, 2.0, 4.0])
+        self.assertEqual(run.fmt_range(run.round_ratios(peer, sk)), "2.00–4.00×")
+        for a, b in ((frame(3.0, rounds_ms=[3.0]), frame(1.0, rounds_ms=[1.0])), (frame(3.0), sk), (None, sk),
+                     ({"error": "x"}, sk)):
+            self.assertIsNone(run.round_ratios(a, b))
+        self.assertEqual(run.fmt_range(None), "—")
+
+
 def results():
     """A run's results as `main` assembles them, for two cases."""
     mib = run.MIB
     phong = {
         "scene": "bunny", "width": 1920, "height": 1080, "triangles": 3674, "shading": "phong",
         "vertex_bytes": mib, "frame_bytes": 2 * mib, "budget_bytes": 5 * mib,
-        "shadekit": frame(5.0, threads=2, peak_rss_bytes=6 * mib, prepare_ms=2.0),
+        "shadekit": frame(5.0, threads=2, peak_rss_bytes=6 * mib, prepare_ms=2.0, rounds_ms=[5.0, 4.0, 6.0]),
         "shadekit-1": frame(9.5),
-        "llvmpipe": frame(15.0, upload_ms=1.0, first_frame_ms=30.0),
+        "llvmpipe": frame(15.0, upload_ms=1.0, first_frame_ms=30.0, rounds_ms=[15.0, 14.0, 21.0]),
         "threejs": frame(30.0, fetch_ms=10.0, parse_ms=5.0, first_frame_ms=80.0),
     }
     gouraud = {
@@ -90,7 +122,7 @@ def results():
     }
     return {
         "shadekit_baseline_rss_bytes": 2 * mib,
-        "settings": {"frames": 20, "warmup": 3, "warmup_ms": 500, "renderers": run.RENDERERS, "quick": False},
+        "settings": {"frames": 20, "warmup": 3, "warmup_ms": 500, "rounds": 3, "renderers": run.RENDERERS, "quick": False},
         "cases": [phong, gouraud],
         "cli": {"command": "shadekit render …", "runs": 20, "median_ms": 8.3, "min_ms": 7.9, "max_ms": 10.6},
         "notes": ["a note"],
@@ -108,14 +140,15 @@ class Tables(unittest.TestCase):
 
     def test_a_case_row_has_each_renderers_time_and_the_ratios_to_shadekit(self):
         timing, memory = self.row("| bunny | 1920×1080 |")
-        self.assertEqual(timing, ["bunny", "1920×1080", "3.7 k", "5.00", "9.50", "15.0", "30.0", "3.00×", "6.00×", "1.90×"])
+        self.assertEqual(timing, ["bunny", "1920×1080", "3.7 k", "5.00", "9.50", "15.0", "30.0", "3.00×", "3.00–3.50×",
+                                  "6.00×", "1.90×"])
         # Net of the process's own 2 MiB: 4 MiB, within the 5 MiB budget.
         self.assertEqual(memory[5:10], ["6.0 (4.0)", "yes", "2.0", "1.0 + 30.0", "15.0 + 80.0"])
 
     def test_gouraud_has_no_threejs_time_and_an_error_is_reported(self):
         timing, memory = self.row("| bunny-gouraud | 512×512 |")
-        self.assertEqual(timing[5:9], ["error", "n/a¹", "—", "—"])
-        self.assertEqual(timing[9], "1.80×")
+        self.assertEqual(timing[5:10], ["error", "n/a¹", "—", "—", "—"])
+        self.assertEqual(timing[10], "1.80×")
         # 7 − 2 = 5 MiB net against a 4 MiB budget.
         self.assertEqual(memory[5:7], ["7.0 (5.0)", "**no**"])
         self.assertIn("- bunny-gouraud 512x512 llvmpipe: context lost", self.md)
@@ -124,6 +157,7 @@ class Tables(unittest.TestCase):
         text = "\n".join(self.md)
         self.assertIn("median 8.3 ms (min 7.9, max 10.6) over 20 runs", text)
         self.assertIn("shadekit = all threads (2)", text)
+        self.assertIn("the median of 3 rounds' medians", text)
         self.assertEqual(self.md[-1], "- a note")
 
 
