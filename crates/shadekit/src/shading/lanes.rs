@@ -203,6 +203,30 @@ pub(crate) fn shininess_powers<const N: usize>(b: &Lanes<N>, x: &[f32; N], lanes
     powers
 }
 
+/// Lane `i`'s sum of the lights before this one, +0 for the kernel's first direct light
+/// (`FIRST`): the kernels' direct sums start at +0 without a pass clearing them.
+#[inline(always)]
+pub(crate) fn sum_so_far<const N: usize, const FIRST: bool>(sums: &Soa3<N>, i: usize) -> Vec3 {
+    if FIRST {
+        Vec3::ZERO
+    } else {
+        sums.get(i)
+    }
+}
+
+/// `$f::<N, true>(args)` for the kernel's first direct light (`$first`), else
+/// `$f::<N, false>(args)`: the kernels' passes over the lanes, compiled for both.
+macro_rules! by_first {
+    ($first:expr, $f:ident($($arg:expr),*)) => {
+        if $first {
+            $f::<N, true>($($arg),*)
+        } else {
+            $f::<N, false>($($arg),*)
+        }
+    };
+}
+pub(crate) use by_first;
+
 /// Compiles the function it wraps once per instruction set the renderer uses — AVX-512, AVX2,
 /// SSE4.2 (x86-64), NEON (aarch64), and the target's baseline — and picks the best one the CPU
 /// has at run time (the `multiversion` crate). Everything the function inlines is compiled for
@@ -292,40 +316,56 @@ mod tests {
         set
     }
 
+    /// A full batch of random points and materials: Phong and Lambert, whole and fractional
+    /// exponents mixed.
+    fn random_batch(rng: &mut Rng) -> (Lanes<BATCH>, Vec<(SurfaceMaterial, SurfacePoint)>) {
+        let mut lanes = Lanes::<BATCH>::default();
+        let mut inputs = Vec::new();
+        while !lanes.is_full() {
+            let m = SurfaceMaterial {
+                kind: if rng.next() < 0.7 { MaterialKind::Phong } else { MaterialKind::Lambert },
+                color: rng.vec(0.0, 1.0),
+                emissive: Vec3::ZERO,
+                specular: rng.vec(0.0, 1.0),
+                shininess: if rng.next() < 0.5 { 1.0 + 100.0 * rng.next() } else { (1.0 + 100.0 * rng.next()).round() },
+                ka: rng.next(),
+                kd: rng.next(),
+                ks: rng.next(),
+            };
+            let position = rng.vec(-3.0, 3.0) - Vec3::Z * 4.0;
+            let p = SurfacePoint {
+                position,
+                normal: rng.vec(-1.0, 1.0).normalize(),
+                view: (-position).normalize(),
+                base_color: rng.vec(0.0, 1.0),
+            };
+            lanes.push(&m, &p);
+            inputs.push((m, p));
+        }
+        (lanes, inputs)
+    }
+
+    /// The bits of lanes' outputs.
+    fn output_bits(lanes: &Lanes<BATCH>) -> Vec<[u32; 9]> {
+        (0..BATCH)
+            .map(|i| {
+                let c = lanes.components(i, Vec3::ZERO);
+                let mut bits = [0; 9];
+                for (k, v) in [c.ambient, c.diffuse, c.specular].iter().enumerate() {
+                    bits[3 * k..3 * k + 3].copy_from_slice(&v.to_array().map(f32::to_bits));
+                }
+                bits
+            })
+            .collect()
+    }
+
     #[test]
     fn a_batch_gives_each_point_the_bits_of_the_one_point_kernel() {
         let mut rng = Rng(11);
         for model in [LightingModel::ThreeJs, LightingModel::Textbook] {
             let set = lights(model);
             for _ in 0..40 {
-                let mut lanes = Lanes::<BATCH>::default();
-                let mut inputs = Vec::new();
-                while !lanes.is_full() {
-                    let m = SurfaceMaterial {
-                        kind: if rng.next() < 0.7 { MaterialKind::Phong } else { MaterialKind::Lambert },
-                        color: rng.vec(0.0, 1.0),
-                        emissive: Vec3::ZERO,
-                        specular: rng.vec(0.0, 1.0),
-                        // Whole and fractional exponents mixed in each batch.
-                        shininess: if rng.next() < 0.5 {
-                            1.0 + 100.0 * rng.next()
-                        } else {
-                            (1.0 + 100.0 * rng.next()).round()
-                        },
-                        ka: rng.next(),
-                        kd: rng.next(),
-                        ks: rng.next(),
-                    };
-                    let position = rng.vec(-3.0, 3.0) - Vec3::Z * 4.0;
-                    let p = SurfacePoint {
-                        position,
-                        normal: rng.vec(-1.0, 1.0).normalize(),
-                        view: (-position).normalize(),
-                        base_color: rng.vec(0.0, 1.0),
-                    };
-                    lanes.push(&m, &p);
-                    inputs.push((m, p));
-                }
+                let (mut lanes, inputs) = random_batch(&mut rng);
                 shade_lanes(model, &set, &mut lanes);
                 for (i, (m, p)) in inputs.iter().enumerate() {
                     let one = shade_one(model, m, &set, p);
@@ -341,6 +381,69 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    #[test]
+    fn what_the_outputs_held_before_does_not_reach_the_results() {
+        // The kernels start their sums at +0 without clearing the outputs first (the first
+        // direct light adds to +0): lanes holding NaN from an earlier batch give the same bits
+        // as fresh ones — with many lights, with one directional light (chunks of lanes facing
+        // away from it are skipped), and with no direct light at all.
+        let mut rng = Rng(23);
+        let one_directional = LightSet {
+            ambient: Vec3::splat(0.1),
+            directionals: vec![DirectionalLight { color: Vec3::ONE, direction: Vec3::Y }],
+            ..Default::default()
+        };
+        let ambient_only = LightSet { ambient: Vec3::splat(0.2), ..Default::default() };
+        for model in [LightingModel::ThreeJs, LightingModel::Textbook] {
+            for set in [lights(model), one_directional.clone(), ambient_only.clone()] {
+                for _ in 0..10 {
+                    let (mut fresh, _) = random_batch(&mut rng);
+                    // Lanes 16..32 face away from the directional light: a whole skipped chunk.
+                    for i in 16..32 {
+                        fresh.normal.set(i, -Vec3::Y);
+                    }
+                    let mut stale = fresh.clone();
+                    for out in [&mut stale.ambient, &mut stale.diffuse, &mut stale.specular] {
+                        out.fill(0..BATCH, Vec3::NAN);
+                    }
+                    shade_lanes(model, &set, &mut fresh);
+                    shade_lanes(model, &set, &mut stale);
+                    assert_eq!(output_bits(&stale), output_bits(&fresh), "{model:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_first_light_adding_minus_zero_gives_a_plus_zero_sum() {
+        // A black base colour of −0 lit head-on: the diffuse share is −0, and a sum starting
+        // at +0 is +0 after it (as the scalar rule: +0 + −0 = +0).
+        let m = SurfaceMaterial {
+            kind: MaterialKind::Lambert,
+            color: Vec3::splat(-0.0),
+            emissive: Vec3::ZERO,
+            specular: Vec3::ZERO,
+            shininess: 30.0,
+            ka: 1.0,
+            kd: 1.0,
+            ks: 1.0,
+        };
+        let p = SurfacePoint {
+            position: Vec3::new(0.0, 0.0, -5.0),
+            normal: Vec3::Z,
+            view: Vec3::Z,
+            base_color: Vec3::splat(-0.0),
+        };
+        let set = LightSet {
+            directionals: vec![DirectionalLight { color: Vec3::ONE, direction: Vec3::Z }],
+            ..Default::default()
+        };
+        for model in [LightingModel::ThreeJs, LightingModel::Textbook] {
+            let c = shade_one(model, &m, &set, &p);
+            assert_eq!(c.diffuse.to_array().map(f32::to_bits), [0; 3], "{model:?}: +0, not −0");
         }
     }
 }

@@ -8,7 +8,7 @@
 //! ```
 //! Nothing is decoded, encoded or clamped here; resolve clips the sum per channel.
 
-use super::lanes::{shade_one, shininess_powers, Lanes, Soa3, POW_CHUNK};
+use super::lanes::{by_first, shade_one, shininess_powers, sum_so_far, Lanes, Soa3, POW_CHUNK};
 use super::lights::{with_attenuation, LightSet, SurfaceMaterial};
 use super::{spot_factor, Components, SurfacePoint};
 use crate::scene::{LightingModel, MaterialKind};
@@ -44,9 +44,9 @@ impl<const N: usize> Incident<N> {
 /// Adds every lane's share of the light `t` was filled for: first the `max(0, R·V)^α` of
 /// each chunk of lanes that has a lit one (a chunk with none adds nothing, whatever its
 /// powers: a surface's back to a light comes in whole patches), then the terms of the lit
-/// lanes.
+/// lanes (to +0 for the kernel's first direct light, `FIRST`).
 #[inline(always)]
-fn add_direct<const N: usize>(b: &mut Lanes<N>, t: &Incident<N>) {
+fn add_direct<const N: usize, const FIRST: bool>(b: &mut Lanes<N>, t: &Incident<N>) {
     let mut powers = [0.0f32; N];
     for start in (0..N).step_by(POW_CHUNK) {
         let lanes = start..(start + POW_CHUNK).min(N);
@@ -65,8 +65,8 @@ fn add_direct<const N: usize>(b: &mut Lanes<N>, t: &Incident<N>) {
         // An unlit lane adds +0, which keeps its sums' bits: they start at +0, and a
         // round-to-nearest sum of which one operand is not −0 is never −0. (Storing back a
         // choice between the old and the new sum is compiled to masked stores, slow on Zen.)
-        b.diffuse.set(i, b.diffuse.get(i) + diffuse);
-        b.specular.set(i, b.specular.get(i) + specular);
+        b.diffuse.set(i, sum_so_far::<N, FIRST>(&b.diffuse, i) + diffuse);
+        b.specular.set(i, sum_so_far::<N, FIRST>(&b.specular, i) + specular);
     }
 }
 
@@ -84,14 +84,15 @@ pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>) {
             b.ambient.set(i, b.ambient.get(i) + h.ground.lerp(h.sky, w));
         }
     }
-    b.diffuse = Soa3::ZERO;
-    b.specular = Soa3::ZERO;
+    // The direct sums start at +0: the first direct light adds its terms to +0.
     let mut t = Incident::ZERO;
+    let mut first = true;
     for d in &lights.directionals {
         for i in 0..N {
             t.set(b, i, d.direction, d.color, true);
         }
-        add_direct(b, &t);
+        by_first!(first, add_direct(b, &t));
+        first = false;
     }
     for pt in &lights.points {
         with_attenuation!(pt.falloff, |attenuation| {
@@ -101,7 +102,8 @@ pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>) {
                 t.set(b, i, to_light / dist, pt.color * attenuation(dist), true);
             }
         });
-        add_direct(b, &t);
+        by_first!(first, add_direct(b, &t));
+        first = false;
     }
     for s in &lights.spots {
         with_attenuation!(s.falloff, |attenuation| {
@@ -113,7 +115,13 @@ pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>) {
                 t.set(b, i, l, s.color * attenuation(dist) * cone, cone > 0.0);
             }
         });
-        add_direct(b, &t);
+        by_first!(first, add_direct(b, &t));
+        first = false;
+    }
+    if first {
+        // No direct light.
+        b.diffuse = Soa3::ZERO;
+        b.specular = Soa3::ZERO;
     }
     for i in 0..N {
         b.ambient.set(i, b.ka[i] * b.base_color.get(i) * b.ambient.get(i));

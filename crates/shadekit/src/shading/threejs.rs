@@ -7,8 +7,8 @@
 //! [`Components`] as ambient = indirect diffuse, diffuse = direct diffuse,
 //! specular = direct specular, emissive = total emissive radiance.
 
-use super::lanes::{shade_one, shininess_powers, Lanes, Soa3, POW_CHUNK};
-use super::lights::{with_attenuation, LightSet, SurfaceMaterial};
+use super::lanes::{by_first, shade_one, shininess_powers, sum_so_far, Lanes, Soa3, POW_CHUNK};
+use super::lights::{with_attenuation, DirectionalLight, LightSet, PointLight, SpotLight, SurfaceMaterial};
 use super::transcendental::exp2_within_160;
 use super::{Components, SurfacePoint};
 use crate::scene::{LightingModel, MaterialKind};
@@ -42,9 +42,17 @@ impl<const N: usize> DirectTerms<N> {
 }
 
 /// Adds lane `i`'s diffuse share of one direct light (unit `l` toward it, `color` attenuated)
-/// and keeps what its specular lobe needs in `t`.
+/// and keeps what its specular lobe needs in `t`. `FIRST`: the kernel's first direct light,
+/// whose sum starts at +0 (see [`shade_lanes`]).
 #[inline(always)]
-fn direct_diffuse<const N: usize>(b: &mut Lanes<N>, t: &mut DirectTerms<N>, i: usize, l: Vec3, color: Vec3, on: bool) {
+fn direct_diffuse<const N: usize, const FIRST: bool>(
+    b: &mut Lanes<N>,
+    t: &mut DirectTerms<N>,
+    i: usize,
+    l: Vec3,
+    color: Vec3,
+    on: bool,
+) {
     let (n, v) = (b.normal.get(i), b.view.get(i));
     let nl = n.dot(l).clamp(0.0, 1.0);
     let irradiance = nl * color;
@@ -57,7 +65,7 @@ fn direct_diffuse<const N: usize>(b: &mut Lanes<N>, t: &mut DirectTerms<N>, i: u
     // `on` masks a light that does not reach this lane (outside a spot's cone); such a lane
     // adds +0, see [`shade_lanes`].
     let share = if on { irradiance * brdf_lambert } else { Vec3::ZERO };
-    b.diffuse.set(i, b.diffuse.get(i) + share);
+    b.diffuse.set(i, sum_so_far::<N, FIRST>(&b.diffuse, i) + share);
 }
 
 /// Lanes [`add_specular`] skips at a time when none of them gets a lobe (those whose powers
@@ -87,12 +95,16 @@ fn adds_nothing<const N: usize>(b: &Lanes<N>, t: &DirectTerms<N>, i: usize) -> b
 /// Adds every lane's specular lobe of the light `t` was filled for: three.js's normalised
 /// Blinn-Phong `F(VH) · (s/2 + 1)/π · NH^s / 4` times the irradiance. A chunk of lanes that
 /// all face away from the light is skipped ([`adds_nothing`]): the `pow` and `exp2` are most
-/// of the kernel, and a surface's back to a light comes in whole patches.
+/// of the kernel, and a surface's back to a light comes in whole patches (where the light is
+/// the first, `FIRST`, the chunk's sums are set to +0 instead).
 #[inline(always)]
-fn add_specular<const N: usize>(b: &mut Lanes<N>, t: &DirectTerms<N>) {
+fn add_specular<const N: usize, const FIRST: bool>(b: &mut Lanes<N>, t: &DirectTerms<N>) {
     for start in (0..N).step_by(SKIP_CHUNK) {
         let lanes = start..(start + SKIP_CHUNK).min(N);
         if lanes.clone().fold(true, |all, i| all & adds_nothing(b, t, i)) {
+            if FIRST {
+                b.specular.fill(lanes, Vec3::ZERO);
+            }
             continue;
         }
         let powers = shininess_powers(b, &t.nh, lanes.clone());
@@ -102,49 +114,85 @@ fn add_specular<const N: usize>(b: &mut Lanes<N>, t: &DirectTerms<N>) {
             let d = RECIPROCAL_PI * (shininess * 0.5 + 1.0) * powers[i - start];
             let lobe = t.irradiance.get(i) * (fresnel(b.specular_color.get(i), t.vh[i]) * (g * d));
             let specular = if b.has_specular[i] & t.on[i] { lobe } else { Vec3::ZERO };
-            b.specular.set(i, b.specular.get(i) + specular);
+            b.specular.set(i, sum_so_far::<N, FIRST>(&b.specular, i) + specular);
         }
+    }
+}
+
+/// One point light's diffuse terms, lane by lane, and what its lobe needs.
+#[inline(always)]
+fn point_terms<const N: usize, const FIRST: bool>(
+    b: &mut Lanes<N>,
+    t: &mut DirectTerms<N>,
+    pt: &PointLight,
+    attenuation: impl Fn(f32) -> f32,
+) {
+    for i in 0..N {
+        let lv = pt.position - b.position.get(i);
+        let d = lv.length();
+        direct_diffuse::<N, FIRST>(b, t, i, lv.normalize(), pt.color * attenuation(d), true);
+    }
+}
+
+/// One spot light's diffuse terms, lane by lane, and what its lobe needs.
+#[inline(always)]
+fn spot_terms<const N: usize, const FIRST: bool>(
+    b: &mut Lanes<N>,
+    t: &mut DirectTerms<N>,
+    s: &SpotLight,
+    attenuation: impl Fn(f32) -> f32,
+) {
+    for i in 0..N {
+        let lv = s.position - b.position.get(i);
+        let d = lv.length();
+        let l = lv.normalize();
+        let cone = super::spot_factor(s.cone_cos, s.penumbra_cos, l.dot(s.direction));
+        direct_diffuse::<N, FIRST>(b, t, i, l, s.color * cone * attenuation(d), cone > 0.0);
+    }
+}
+
+/// One directional light's diffuse terms, lane by lane, and what its lobe needs.
+#[inline(always)]
+fn directional_terms<const N: usize, const FIRST: bool>(
+    b: &mut Lanes<N>,
+    t: &mut DirectTerms<N>,
+    dl: &DirectionalLight,
+) {
+    for i in 0..N {
+        direct_diffuse::<N, FIRST>(b, t, i, dl.direction, dl.color, true);
     }
 }
 
 /// The kernel: lights outside (in three.js's order: point, spot, directional), lanes inside.
 ///
-/// A light that adds nothing to a lane adds +0 to its sums, which keeps their bits: they start
-/// at +0, and a round-to-nearest sum of which one operand is not −0 is never −0. (Storing back
-/// a choice between the old and the new sum instead is compiled to masked stores, which are
-/// slow on AMD's Zen.)
+/// The direct sums start at +0: the first direct light adds its terms to +0 (`FIRST`) instead
+/// of to sums cleared beforehand (the same bits, without the pass that clears them). A light
+/// that adds nothing to a lane adds +0 to its sums, which keeps their bits: a round-to-nearest
+/// sum of which one operand is not −0 is never −0. (Storing back a choice between the old and
+/// the new sum instead is compiled to masked stores, which are slow on AMD's Zen.)
 #[inline(always)]
 pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>) {
-    b.diffuse = Soa3::ZERO;
-    b.specular = Soa3::ZERO;
     let mut t = DirectTerms::ZERO;
+    let mut first = true;
     for pt in &lights.points {
-        with_attenuation!(pt.falloff, |attenuation| {
-            for i in 0..N {
-                let lv = pt.position - b.position.get(i);
-                let d = lv.length();
-                direct_diffuse(b, &mut t, i, lv.normalize(), pt.color * attenuation(d), true);
-            }
-        });
-        add_specular(b, &t);
+        with_attenuation!(pt.falloff, |attenuation| by_first!(first, point_terms(b, &mut t, pt, attenuation)));
+        by_first!(first, add_specular(b, &t));
+        first = false;
     }
     for s in &lights.spots {
-        with_attenuation!(s.falloff, |attenuation| {
-            for i in 0..N {
-                let lv = s.position - b.position.get(i);
-                let d = lv.length();
-                let l = lv.normalize();
-                let cone = super::spot_factor(s.cone_cos, s.penumbra_cos, l.dot(s.direction));
-                direct_diffuse(b, &mut t, i, l, s.color * cone * attenuation(d), cone > 0.0);
-            }
-        });
-        add_specular(b, &t);
+        with_attenuation!(s.falloff, |attenuation| by_first!(first, spot_terms(b, &mut t, s, attenuation)));
+        by_first!(first, add_specular(b, &t));
+        first = false;
     }
     for dl in &lights.directionals {
-        for i in 0..N {
-            direct_diffuse(b, &mut t, i, dl.direction, dl.color, true);
-        }
-        add_specular(b, &t);
+        by_first!(first, directional_terms(b, &mut t, dl));
+        by_first!(first, add_specular(b, &t));
+        first = false;
+    }
+    if first {
+        // No direct light.
+        b.diffuse = Soa3::ZERO;
+        b.specular = Soa3::ZERO;
     }
     // Indirect diffuse: the ambient sum plus each hemisphere, then times the Lambert BRDF.
     for i in 0..N {
@@ -226,7 +274,7 @@ mod tests {
             plain.specular.set(i, if t.on[i] { ds + specular } else { ds });
         }
         let mut skipped = b.clone();
-        add_specular(&mut skipped, t);
+        add_specular::<64, false>(&mut skipped, t);
         let bits = |l: &Lanes<64>| (0..64).map(|i| l.specular.get(i).to_array().map(f32::to_bits)).collect::<Vec<_>>();
         assert_eq!(bits(&skipped), bits(&plain));
         skipped
