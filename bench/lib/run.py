@@ -12,7 +12,8 @@ saved under bench/out/pictures/ and compared with shadekit's.
 shadekit (both thread counts) and llvmpipe are measured in R rounds per case, one after the other
 in each round (R = 3 by default), and each one's time is the median of its rounds' medians: the
 machine's speed drifts over seconds (bench/NOTES.md), and rounds taken in turn give the shadekit
-and llvmpipe times of a case the same drift. three.js/SwiftShader is measured once per case (its
+and llvmpipe times of a case the same drift. A renderer whose first round of a case took over
+LONG_ROUND_S seconds is not timed again: its frames already span the drift. three.js/SwiftShader is measured once per case (its
 frames take up to seconds, and its ratio is far from the target).
 """
 
@@ -44,6 +45,7 @@ RENDERERS = ["shadekit", "shadekit-1", "llvmpipe", "threejs"]
 ROUNDED = ["shadekit", "shadekit-1", "llvmpipe"]
 LABELS = {"shadekit": "shadekit", "shadekit-1": "shadekit 1 thr", "llvmpipe": "llvmpipe", "threejs": "three.js/SwiftShader"}
 TIMEOUT_S = 1800  # one renderer on one case
+LONG_ROUND_S = 30  # a renderer whose first round of a case took longer is not timed again (one_round_is_enough)
 MIB = 1024 * 1024
 GNU_TIME = "/usr/bin/time"  # Debian package "time"
 
@@ -439,8 +441,9 @@ def tables(res):
                  f"{st['warmup']} warm-up (and at least {st.get('warmup_ms', 0)} ms of warm-up frames). shadekit = all threads ({threads}); ratios > 1× mean shadekit is faster.")
     if rounds > 1:
         lines.append(f"shadekit (both columns) and llvmpipe: the median of {rounds} rounds' medians, the rounds taken in turn "
-                     "within each case; \"by round\": the lowest and highest llvmpipe ÷ shadekit of one round's two times "
-                     "(how far the machine moved during the case). three.js/SwiftShader: one round.")
+                     f"within each case (one round where a renderer's first took over {LONG_ROUND_S} s of frames); \"by round\": the "
+                     "lowest and highest llvmpipe ÷ shadekit of one round's two times (how far the machine moved during the "
+                     "case). three.js/SwiftShader: one round.")
     lines.append("¹ three.js has no Gouraud shading for MeshPhongMaterial: skipped (shadekit draws the native scene with "
                  "`\"shading\": \"gouraud\"`, llvmpipe lights per vertex).")
     lines.append("")
@@ -613,6 +616,8 @@ def measure(a, argv, exe, t_start, phases, t):
             for k in range(a.rounds):
                 keep = want_png and k == 0
                 for r in rounds:
+                    if k > 0 and one_round_is_enough(rounds[r][0]):
+                        continue
                     if r == "shadekit":
                         png = pictures / f"{name}-shadekit.png" if keep else None
                         rounds[r].append(shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, a.warmup_ms))
@@ -694,6 +699,16 @@ def measure_threejs(peer, scene, camera, w, h, a, want_png, png):
         Image.fromarray(np.ascontiguousarray(rgba[:, :, :3]), "RGB").save(png)
         rep["picture"] = png
     return rep
+
+
+def one_round_is_enough(report):
+    """Whether a renderer's first round of a case spent so long in its frames that they already
+    span the machine's drift (an error is not retried either): the 4K overdraw case's llvmpipe
+    frames take seconds each, and two more rounds of them would add ten minutes to a run."""
+    if "error" in report:
+        return True
+    frames = report.get("frames", 0) + report.get("warmup_frames", 0)
+    return report["median_ms"] * frames / 1000 > LONG_ROUND_S
 
 
 def merge_rounds(reports):

@@ -91,6 +91,16 @@ class Rounds(unittest.TestCase):
     def test_an_error_in_any_round_is_the_result(self):
         self.assertEqual(run.merge_rounds([frame(1.0, min_ms=1.0, max_ms=1.0), {"error": "lost"}]), {"error": "lost"})
 
+    def test_a_round_that_took_long_is_not_repeated(self):
+        # 20 + 3 frames: 1.3 s a frame is 29.9 s, 1.31 s 30.1 s (over LONG_ROUND_S = 30).
+        self.assertFalse(run.one_round_is_enough(frame(1300.0, frames=20, warmup_frames=3)))
+        self.assertTrue(run.one_round_is_enough(frame(1310.0, frames=20, warmup_frames=3)))
+        self.assertTrue(run.one_round_is_enough({"error": "context lost"}))
+        # One round of a case: its time is that round's, and no ratio range.
+        m = run.merge_rounds([frame(6000.0, min_ms=5900.0, max_ms=6100.0)])
+        self.assertEqual((m["median_ms"], m["rounds_ms"]), (6000.0, [6000.0]))
+        self.assertIsNone(run.round_ratios(m, frame(100.0, rounds_ms=[100.0, 90.0, 95.0])))
+
     def test_ratios_by_round_pair_the_rounds_taken_together(self):
         peer, sk = frame(30.0, rounds_ms=[30.0, 24.0, 40.0]), frame(10.0, rounds_ms=[10.0, 12.0, 10.0])
         self.assertEqual(run.round_ratios(peer, sk), [3.0, 2.0, 4.0])
