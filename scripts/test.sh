@@ -9,6 +9,7 @@ bash scripts/install-test-deps.sh
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
 cargo test --workspace --locked
+cargo test -p shadekit-cli --locked --features ab --test cli bench_ab   # the A/B switch (bench/NOTES.md, Profiling)
 (cd parity && node --test test/)
 python3 -m unittest discover -s bench/lib -p 'test_*.py'   # bench/run's own logic (no peers needed)
 parity/run

@@ -50,6 +50,11 @@ pub struct BenchArgs {
     /// Camera name (three.js JSON).
     #[arg(long)]
     pub camera: Option<String>,
+    /// Time two versions of the code in one process: frames alternate between A and B
+    /// (`shadekit::ab::b()`), and the JSON line gets the median ratio of consecutive frames.
+    /// Needs a build with `--features ab`.
+    #[arg(long)]
+    pub ab: bool,
 }
 
 #[derive(Args)]

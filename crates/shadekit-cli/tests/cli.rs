@@ -136,6 +136,29 @@ fn bench_prints_one_json_line_and_writes_the_last_frame() {
     assert_eq!((w, h), (32, 24));
 }
 
+/// `bench --ab`: refused without the `ab` feature (usage error, exit 2); with it, the line has
+/// the A/B figures of the pairs of timed frames.
+#[test]
+fn bench_ab_needs_the_feature_and_reports_pairs_of_frames() {
+    let dir = scratch("bench-ab");
+    let scene = dir.join("scene.json");
+    fs::write(&scene, GOOD).unwrap();
+    let args = ["bench", scene.to_str().unwrap(), "--size", "32x24", "--frames", "7", "--warmup", "1", "--ab"];
+    let out = shadekit(&args);
+    if cfg!(feature = "ab") {
+        assert!(out.status.success(), "{}", stderr(&out));
+        let line: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON line");
+        assert_eq!(line["ab"]["pairs"], 3, "{line}");
+        let ratio = line["ab"]["b_over_a"].as_f64().unwrap();
+        assert!(ratio > 0.0 && ratio.is_finite(), "{line}");
+        // Warm-up frames made even, so that the timed frames start with an A frame.
+        assert_eq!(line["warmup_frames"].as_u64().unwrap() % 2, 0, "{line}");
+    } else {
+        assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+        assert!(stderr(&out).contains("--features ab"), "{}", stderr(&out));
+    }
+}
+
 #[test]
 fn info_lists_objects_triangles_lights_materials() {
     let o = shadekit(&["info", repo().join("examples/scenes/shading-modes.json").to_str().unwrap()]);

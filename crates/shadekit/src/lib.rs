@@ -6,6 +6,7 @@
 //! [`image::Frame`] and writes PNG and EXR files. Architecture: `shared/DESIGN.md`; maths:
 //! `shared/SHADING.md`.
 
+pub mod ab;
 pub mod color;
 pub mod geometry;
 pub mod image;
