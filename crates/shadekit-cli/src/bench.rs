@@ -68,9 +68,8 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     }
     shadekit::ab::set_b(false);
     let ab = args.ab.then(|| ab_summary(&times));
-    times.sort_by(f64::total_cmp);
-    let n = times.len();
-    let median = median(times.clone()).expect("at least one timed frame");
+    let (min, max) = times.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &t| (lo.min(t), hi.max(t)));
+    let median = median(times).expect("at least one timed frame");
     let mut triangles = 0u64;
     scene.visit(|node, _| {
         if let Some(mesh) = node.geometry.and_then(|g| scene.geometries.get(g)) {
@@ -86,8 +85,8 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         "warmup_frames": warmup_frames,
         "threads": args.threads.unwrap_or_else(rayon_threads),
         "median_ms": round3(median),
-        "min_ms": round3(times[0]),
-        "max_ms": round3(times[n - 1]),
+        "min_ms": round3(min),
+        "max_ms": round3(max),
         "prepare_ms": round3(prepare_ms),
     });
     if let Some(ab) = ab {
