@@ -180,6 +180,10 @@ pub struct TileVisibility {
 /// Pixels the depth test takes at a time.
 pub const DEPTH_CHUNK: usize = 16;
 
+/// Rows the tile buffers have below the tile's last, which cover nothing: a small box's depth
+/// test reads and writes back all `DEPTH_CHUNK / 4` rows of its chunk whatever its height.
+const PAD_ROWS: usize = DEPTH_CHUNK / 4 - 1;
+
 impl TileVisibility {
     /// Rasterizes `list` (indices into `triangles`, in submission order) over `rect`.
     pub fn rasterize<T: TriangleList + ?Sized>(triangles: &T, list: &[u32], rect: [u32; 4]) -> TileVisibility {
@@ -193,7 +197,7 @@ impl TileVisibility {
         let width = rect[2] - rect[0] + 1;
         let height = rect[3] - rect[1] + 1;
         let stride = (width as usize).div_ceil(DEPTH_CHUNK) * DEPTH_CHUNK;
-        let n = stride * height as usize;
+        let n = stride * (height as usize + PAD_ROWS);
         *self = TileVisibility {
             rect,
             width,
@@ -210,13 +214,14 @@ impl TileVisibility {
 
     /// The visible triangle of each pixel, one row of the tile at a time.
     pub fn rows(&self) -> impl Iterator<Item = &[u32]> {
-        self.triangle.chunks_exact(self.stride).map(|row| &row[..self.width as usize])
+        self.padded_rows().map(|row| &row[..self.width as usize])
     }
 
     /// [`Self::rows`] with each row's padding to whole [`DEPTH_CHUNK`]s, which covers nothing
     /// ([`NO_TRIANGLE`]).
     pub fn padded_rows(&self) -> impl Iterator<Item = &[u32]> {
-        self.triangle.chunks_exact(self.stride)
+        let rows = (self.rect[3] - self.rect[1] + 1) as usize;
+        self.triangle.chunks_exact(self.stride).take(rows)
     }
 }
 
@@ -240,6 +245,22 @@ crate::shading::lanes::simd_dispatch! {
             let inv_area = 1.0 / t.area() as f64;
             let z = t.z.map(|z| z as f64 * inv_area);
             let dz = spans.step_x[0] as f64 * z[0] + spans.step_x[1] as f64 * z[1] + spans.step_x[2] as f64 * z[2];
+            if spans.x0 == spans.x1 && spans.y0 == spans.y1 {
+                // One pixel of the tile (a quarter of knots-2m's triangles), tested on its own:
+                // its edge values are the spans' first row, and its depth the row's — the
+                // narrow rows' operations but the step, which adds ±0 there to a depth that is
+                // never −0 (a sum of products of non-negative values), so the same bits.
+                let e = spans.row;
+                if (e[0] >= spans.bias[0]) & (e[1] >= spans.bias[1]) & (e[2] >= spans.bias[2]) {
+                    let z = (e[0] as f64 * z[0] + e[1] as f64 * z[1] + e[2] as f64 * z[2]) as f32;
+                    let at = (spans.y0 - rect[1]) as usize * stride + (spans.x0 - rect[0]) as usize;
+                    if z <= depth[at] {
+                        depth[at] = z;
+                        visible[at] = position;
+                    }
+                }
+                continue;
+            }
             // The spans' offsets are from this column of the tile.
             let origin = (spans.x0 - rect[0]) as usize;
             let row_depth = |py: u32, e: [i64; 3]| {
@@ -346,7 +367,11 @@ impl SmallBox<'_> {
         let mut e_row = [[0f32; 3]; DEPTH_CHUNK / 4];
         let mut z_row = [0f64; DEPTH_CHUNK / 4];
         let mut e = s.row;
-        for r in 0..rows {
+        // Every row of the chunk, those below the box included (masked off, and within the
+        // buffers' padding rows where the box ends at the tile's last row): loops of a constant
+        // count, unrolled, instead of ones the box's height ends.
+        let loop_rows = DEPTH_CHUNK / W;
+        for r in 0..loop_rows {
             e_row[r] = e.map(|e| e as f32);
             z_row[r] = e[0] as f64 * self.z[0] + e[1] as f64 * self.z[1] + e[2] as f64 * self.z[2];
             for (e, step) in e.iter_mut().zip(s.step_y) {
@@ -356,7 +381,7 @@ impl SmallBox<'_> {
         let (step_x, bias) = (s.step_x.map(|s| s as f32), s.bias.map(|b| b as f32));
         let (mut old_d, mut old_v) = ([1.0f32; DEPTH_CHUNK], [NO_TRIANGLE; DEPTH_CHUNK]);
         let at = |r: usize| self.row0 + r * self.stride + start;
-        for r in 0..rows {
+        for r in 0..loop_rows {
             old_d[r * W..(r + 1) * W].copy_from_slice(&depth[at(r)..at(r) + W]);
             old_v[r * W..(r + 1) * W].copy_from_slice(&visible[at(r)..at(r) + W]);
         }
@@ -372,7 +397,7 @@ impl SmallBox<'_> {
         }
         // Stored through an opaque pointer, as in `depth_test_columns`.
         let (new_d, new_v) = std::hint::black_box((&new_d, &new_v));
-        for r in 0..rows {
+        for r in 0..loop_rows {
             depth[at(r)..at(r) + W].copy_from_slice(&new_d[r * W..(r + 1) * W]);
             visible[at(r)..at(r) + W].copy_from_slice(&new_v[r * W..(r + 1) * W]);
         }
@@ -612,8 +637,9 @@ mod tests {
         let (depth, visible) = reference(triangles, rect);
         let width = vis.width as usize;
         let got_visible: Vec<u32> = vis.rows().flatten().copied().collect();
+        let rows = (rect[3] - rect[1] + 1) as usize;
         let got_depth: Vec<u32> =
-            vis.depth.chunks_exact(vis.stride).flat_map(|row| &row[..width]).map(|z| z.to_bits()).collect();
+            vis.depth.chunks_exact(vis.stride).take(rows).flat_map(|row| &row[..width]).map(|z| z.to_bits()).collect();
         assert_eq!(got_visible, visible, "visible triangles over {rect:?}");
         assert_eq!(got_depth, depth.iter().map(|z| z.to_bits()).collect::<Vec<_>>(), "depths over {rect:?}");
         visible
@@ -623,7 +649,7 @@ mod tests {
     /// depths and visible triangles as pixel by pixel, over rectangles of every width up to a
     /// chunk and beyond (boxes at a row's end read the chunk from further left).
     #[test]
-    fn small_boxes_in_one_chunk_are_the_pixel_by_pixel_test() {
+    fn small_boxes_in_one_chunk_and_single_pixels_are_the_pixel_by_pixel_test() {
         let vp = Viewport { width: 96, height: 64 };
         let d = DrawSetup { viewport: &vp, cull: Cull::None, mirrored: false, draw: 0 };
         let mut rng = Rng(0x5B0C);
@@ -636,7 +662,7 @@ mod tests {
             setup_triangle([v(), v(), v()], &d, n, &mut triangles);
         }
         let mut vis = TileVisibility::default();
-        let mut one_chunk = 0;
+        let (mut one_chunk, mut one_pixel) = (0, 0);
         for width in [1, 2, 3, 5, 8, 13, 16, 17, 30, 64, 96] {
             let rect = [96 - width, 0, 95, 63];
             for t in &triangles {
@@ -644,10 +670,12 @@ mod tests {
                 let extent = |v: [i32; 3]| *v.iter().max().unwrap() as i64 - *v.iter().min().unwrap() as i64;
                 let small = extent(t.x).max(extent(t.y)) <= SMALL_EXTENT;
                 one_chunk += (small && SmallBox::width(s.x1 - s.x0 + 1, s.y1 - s.y0 + 1).is_some()) as usize;
+                one_pixel += (s.x0 == s.x1 && s.y0 == s.y1) as usize;
             }
             assert_rasterizes_as_reference(&mut vis, &triangles, rect);
         }
         assert!(one_chunk > 4000, "the one-chunk boxes are tested ({one_chunk})");
+        assert!(one_pixel > 1000, "the one-pixel boxes are tested ({one_pixel})");
     }
 
     #[test]
