@@ -11,7 +11,8 @@
 //! division per edge), for a narrower one (most of a big mesh) the edge functions at each pixel,
 //! in f32 for a triangle of a few pixels, in i32 for one of up to 64 pixels and in f64 otherwise
 //! (exact in each case: see `SMALL_EXTENT`, `MEDIUM_EXTENT` and `EDGE_BOUND`). A few-pixel
-//! triangle of two to four rows takes all its rows in one chunk (`SmallBox`).
+//! triangle of two to four rows takes all its rows in one chunk (`SmallBox`); one that meets a
+//! single pixel of the tile is tested there alone.
 
 use super::clip::GUARD_BAND;
 use super::setup::{is_top_left, RasterTriangle};
@@ -244,7 +245,6 @@ crate::shading::lanes::simd_dispatch! {
             // Depth is affine on screen: z = Σ eₖ·zₖ / area, stepped along the row in f64.
             let inv_area = 1.0 / t.area() as f64;
             let z = t.z.map(|z| z as f64 * inv_area);
-            let dz = spans.step_x[0] as f64 * z[0] + spans.step_x[1] as f64 * z[1] + spans.step_x[2] as f64 * z[2];
             if spans.x0 == spans.x1 && spans.y0 == spans.y1 {
                 // One pixel of the tile (a quarter of knots-2m's triangles), tested on its own:
                 // its edge values are the spans' first row, and its depth the row's — the
@@ -261,6 +261,7 @@ crate::shading::lanes::simd_dispatch! {
                 }
                 continue;
             }
+            let dz = spans.step_x[0] as f64 * z[0] + spans.step_x[1] as f64 * z[1] + spans.step_x[2] as f64 * z[2];
             // The spans' offsets are from this column of the tile.
             let origin = (spans.x0 - rect[0]) as usize;
             let row_depth = |py: u32, e: [i64; 3]| {
