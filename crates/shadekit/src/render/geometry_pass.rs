@@ -254,15 +254,27 @@ impl Prepared<'_> {
         (verts.gouraud_front, verts.gouraud_back) = (front, back);
     }
 
-    /// What flat shading needs of triangle `idx` of a draw (used where a draw needs it).
-    pub fn face_data(&self, draw: &Draw, verts: &DrawVertices, idx: [u32; 3]) -> FaceData {
+    /// [`FaceData::normal`] alone, inline: what a flat triangle's batched set-up needs (made
+    /// through `face_data`, a call returning the components too, it had cost sphere-1m-flat 3 %).
+    #[inline(always)]
+    pub fn face_normal(&self, verts: &DrawVertices, idx: [u32; 3]) -> Vec3 {
+        self.face_normal_and_centroid(verts, idx).0
+    }
+
+    /// The unit geometric normal of triangle `idx` of a draw's view-space vertices, oriented
+    /// toward the viewer (what a flat pixel is lit with), and the triangle's centroid.
+    #[inline(always)]
+    fn face_normal_and_centroid(&self, verts: &DrawVertices, idx: [u32; 3]) -> (Vec3, Vec3) {
         let p = idx.map(|i| verts.out.view_position[i as usize]);
         let centroid = (p[0] + p[1] + p[2]) / 3.0;
-        let mut normal = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+        let normal = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
         let toward_viewer = if self.orthographic { normal.z } else { normal.dot(-centroid) };
-        if toward_viewer < 0.0 {
-            normal = -normal;
-        }
+        (if toward_viewer < 0.0 { -normal } else { normal }, centroid)
+    }
+
+    /// What flat shading needs of triangle `idx` of a draw (used where a draw needs it).
+    pub fn face_data(&self, draw: &Draw, verts: &DrawVertices, idx: [u32; 3]) -> FaceData {
+        let (normal, centroid) = self.face_normal_and_centroid(verts, idx);
         let mut face = FaceData { normal, components: Components::ZERO };
         if self.model == LightingModel::Textbook && draw.mode == Mode::Flat {
             let base = idx.iter().map(|&i| self.base_color(draw, verts, i)).sum::<Vec3>() / 3.0;
