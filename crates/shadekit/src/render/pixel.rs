@@ -176,7 +176,10 @@ impl SetUp<'_> {
     }
 }
 
-/// The planes of λₖ/wₖ (k = 0, 1, 2) over pixel coordinates relative to `origin`.
+/// The planes of λₖ/wₖ (k = 0, 1, 2) over pixel coordinates relative to `origin`. Inline: as a
+/// call its array came back through the stack, and the set-ups of a big mesh's visible
+/// triangles waited on reloading it (2–4 % of such a frame).
+#[inline(always)]
 fn weight_planes(t: &RasterTriangle, origin: (u32, u32)) -> [Plane<f32>; 3] {
     let inv_area = 1.0 / t.area() as f64;
     let cx = origin.0 as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
