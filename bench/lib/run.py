@@ -13,8 +13,8 @@ shadekit (both thread counts) and llvmpipe are measured in R rounds per case, on
 in each round (R = 3 by default), and each one's time is the median of its rounds' medians: the
 machine's speed drifts over seconds (bench/NOTES.md), and rounds taken in turn give the shadekit
 and llvmpipe times of a case the same drift. A renderer whose first round of a case took over
-LONG_ROUND_S seconds is not timed again: its frames already span the drift. three.js/SwiftShader is measured once per case (its
-frames take up to seconds, and its ratio is far from the target).
+LONG_ROUND_S seconds is not timed again: its frames already span the drift. three.js/SwiftShader
+is measured once per case (its frames take up to seconds, and its ratio is far from the target).
 """
 
 import argparse

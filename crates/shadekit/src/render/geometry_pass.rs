@@ -254,8 +254,8 @@ impl Prepared<'_> {
         (verts.gouraud_front, verts.gouraud_back) = (front, back);
     }
 
-    /// [`FaceData::normal`] alone, inline: what a flat triangle's batched set-up needs (made
-    /// through `face_data`, a call returning the components too, it had cost sphere-1m-flat 3 %).
+    /// [`FaceData::normal`] alone, inline: what a flat triangle's batched set-up needs, without
+    /// the textbook components (a call to [`Self::face_data`] there cost sphere-1m-flat 3 %).
     #[inline(always)]
     pub fn face_normal(&self, verts: &DrawVertices, idx: [u32; 3]) -> Vec3 {
         self.face_normal_and_centroid(verts, idx).0

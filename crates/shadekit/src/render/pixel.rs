@@ -259,25 +259,20 @@ impl Prepared<'_> {
         let position = s.position_plane().expect("per-pixel lit draws keep their view positions");
         let (normal, color) = (s.normal_plane(), s.color_plane());
         let flat = draw.mode == Mode::Flat || normal.is_none();
-        let planes =
-            BatchedPlanes::Lit(LitTriangle {
-                divisor: s.divisor,
-                position,
-                normal: normal.unwrap_or_default(),
-                color: color.unwrap_or_default(),
-                sign: s.sign(),
-                // The face's normal for a flat draw (which keeps no vertex normals); the zero
-                // normal where a smooth one has none.
-                face_normal: flat.then(|| {
-                    if draw.mode == Mode::Flat {
-                        self.face_normal(verts, s.idx)
-                    } else {
-                        Vec3::ZERO
-                    }
-                }),
-                material_color: color.is_none().then_some(material.color),
-                orthographic: self.orthographic,
-            });
+        // The face's normal for a flat draw (which keeps no vertex normals); the zero normal
+        // where a smooth one has none.
+        let face_normal =
+            flat.then(|| if draw.mode == Mode::Flat { self.face_normal(verts, s.idx) } else { Vec3::ZERO });
+        let planes = BatchedPlanes::Lit(LitTriangle {
+            divisor: s.divisor,
+            position,
+            normal: normal.unwrap_or_default(),
+            color: color.unwrap_or_default(),
+            sign: s.sign(),
+            face_normal,
+            material_color: color.is_none().then_some(material.color),
+            orthographic: self.orthographic,
+        });
         BatchedTriangle { origin: s.origin, material_index: draw.material, material, planes }
     }
 
