@@ -113,6 +113,15 @@ impl RasterTriangle {
         }
     }
 
+    /// For a triangle that was not clipped, which of the original triangle's vertices each
+    /// corner is (what [`Self::bary`]'s unit vectors say: the identity, or the last two
+    /// swapped); `None` for a piece of a clipped triangle.
+    #[inline]
+    pub fn original_corners(&self) -> Option<[usize; 3]> {
+        let swapped = self.triangle_and_flags & SWAPPED != 0;
+        (self.piece == 0).then_some(if swapped { [0, 2, 1] } else { [0, 1, 2] })
+    }
+
     /// Edge function `k` (the edge opposite vertex `k`) at a fixed-point point.
     #[inline]
     pub fn edge(&self, k: usize, px: i64, py: i64) -> i64 {
@@ -557,6 +566,15 @@ mod tests {
                     let (x, y, _, _) = vp.project_point(p.to_array());
                     let near = |a: i32, b: i32| (a - b).abs() <= 2;
                     assert!(near(x, t.x[k]) && near(y, t.y[k]), "corner {k} of piece {} of triangle {n}", t.piece);
+                }
+                // A whole triangle's corners are vertices of the original: which ones, both
+                // ways.
+                match t.original_corners() {
+                    Some(corners) => {
+                        assert_eq!(t.piece, 0);
+                        assert_eq!(corners.map(|k| Vec3::AXES[k]), bary, "triangle {n}");
+                    }
+                    None => assert_ne!(t.piece, 0),
                 }
                 match (t.piece, t.triangle_and_flags & SWAPPED != 0) {
                     (0, _) => whole += 1,

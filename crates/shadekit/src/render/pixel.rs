@@ -17,7 +17,9 @@
 //! wait for the batch's ([`finish_lit`]), to be done with other triangles' in whole vectors.
 //! Unlit and textbook-flat pixels are finished one at a time ([`Prepared::unlit_sample`]).
 //! Either way each pixel gets the same operations, so its bytes do not depend on the batch it
-//! was in.
+//! was in. Where a frame is only the colour image, a Gouraud triangle's term planes are made a
+//! quicker way that gives the same bytes but not always the same float bits
+//! (`SetUp::summed_plane`); the AOVs and float layers get the exact planes.
 
 use super::geometry_pass::{DrawVertices, FaceData, GeometryPass};
 use super::prepare::{Draw, Mode, Prepared};
@@ -133,6 +135,8 @@ struct SetUp<'a> {
     /// The original triangle's vertices, and the barycentric coordinates of `t`'s corners in it.
     idx: [u32; 3],
     bary: [Vec3; 3],
+    /// For a triangle that was not clipped, the mesh vertex at each of its corners.
+    corners: Option<[u32; 3]>,
     origin: (u32, u32),
     /// The planes of λₖ/wₖ, and their sum: the perspective divisor.
     weights: [Plane<f32>; 3],
@@ -144,6 +148,36 @@ impl SetUp<'_> {
     #[inline]
     fn plane(&self, get: impl Fn(usize) -> Vec3) -> Plane<Vec3> {
         attribute_plane(&self.weights, self.bary, self.idx, get)
+    }
+
+    /// [`Self::plane`] for an attribute whose interpolated values only the colour image's sums
+    /// of terms read ([`sum_gouraud`]): for a triangle that was not clipped, made from the
+    /// values at its corners directly, without the barycentric sums `v₀·b.x + v₁·b.y + v₂·b.z`
+    /// whose coefficients are then 1 and 0 (half the plane's arithmetic; 2–3 % of a
+    /// million-triangle Gouraud frame). The two differ only where those sums do: a −0 at a
+    /// vertex may come out +0 (`−0 + v·0` is +0 for a `v` ≥ +0), and a non-finite value at one
+    /// vertex makes every corner NaN there but only its own corner here. So each plane
+    /// coefficient is the same number or a zero of the other sign, or non-finite in both, and
+    /// so is every pixel's sum (a plane with a non-finite coefficient is non-finite at every
+    /// pixel): the same colour bytes (a ±0 sum encodes alike, a non-finite one is black) and
+    /// the same pixels reported non-finite. Float layers and AOVs, which would show the zero's
+    /// sign, interpolate with [`Self::plane`].
+    #[inline(always)]
+    fn summed_plane(&self, get: impl Fn(usize) -> Vec3) -> Plane<Vec3> {
+        match self.corners {
+            Some(corners) => corner_plane(&self.weights, corners.map(|i| get(i as usize))),
+            None => self.plane(get),
+        }
+    }
+
+    /// A Gouraud term's plane: [`Self::summed_plane`] where only the sums read it.
+    #[inline(always)]
+    fn term_plane(&self, summed_only: bool, get: impl Fn(usize) -> Vec3) -> Plane<Vec3> {
+        if summed_only {
+            self.summed_plane(get)
+        } else {
+            self.plane(get)
+        }
     }
 
     // The planes of the draw's view-space positions, normals and vertex colours, where it keeps
@@ -195,6 +229,14 @@ fn weight_planes(t: &RasterTriangle, origin: (u32, u32)) -> [Plane<f32>; 3] {
     })
 }
 
+/// The plane of an attribute over a raster triangle from its values at the triangle's corners.
+#[inline(always)]
+fn corner_plane(w: &[Plane<f32>; 3], values: [Vec3; 3]) -> Plane<Vec3> {
+    // In 4-lane vectors, as in `attribute_plane`.
+    let p = Plane::weighted(w, values.map(Vec3A::from));
+    Plane { c: p.c.into(), dx: p.dx.into(), dy: p.dy.into() }
+}
+
 /// The plane of a vertex attribute over a raster triangle (`get(i)`: its value at vertex `i`
 /// of the mesh; `idx`: the original triangle's vertices; `bary`: the raster triangle's corners
 /// in the original).
@@ -223,7 +265,8 @@ impl Prepared<'_> {
             let m = self.vertex_transform(draw);
             idx.map(|i| m.clip_position(draw.mesh.positions[i as usize]))
         });
-        SetUp { t, draw, verts: &pass.vertices[t.draw as usize], idx, bary, origin, weights, divisor }
+        let corners = t.original_corners().map(|c| c.map(|k| idx[k]));
+        SetUp { t, draw, verts: &pass.vertices[t.draw as usize], idx, bary, corners, origin, weights, divisor }
     }
 
     /// Sets up the shading of visible triangle `id`, one that is not batched
@@ -289,13 +332,20 @@ impl Prepared<'_> {
         // emitted term only in the sum, where a zero one adds nothing (see
         // `GouraudPlanes::emitted`).
         let emissive = material.emissive;
-        let emitted = (position.is_some() || emissive != Vec3::ZERO).then(|| s.plane(|_| emissive));
+        // Such a frame reads the terms only in their sums (`sum_gouraud`), whose planes may be
+        // made the quicker way.
+        let summed_only = position.is_none();
+        let emitted = (position.is_some() || emissive != Vec3::ZERO).then(|| s.term_plane(summed_only, |_| emissive));
         let planes = BatchedPlanes::Gouraud(GouraudTriangle {
             divisor: s.divisor,
             position: position.unwrap_or_default(),
             normal: normal.unwrap_or_default(),
             planes: GouraudPlanes {
-                lit: [s.plane(|i| g[i].ambient), s.plane(|i| g[i].diffuse), s.plane(|i| g[i].specular)],
+                lit: [
+                    s.term_plane(summed_only, |i| g[i].ambient),
+                    s.term_plane(summed_only, |i| g[i].diffuse),
+                    s.term_plane(summed_only, |i| g[i].specular),
+                ],
                 emitted,
             },
             sign: s.sign(),
@@ -979,6 +1029,51 @@ mod tests {
             }
         }
         assert!(checked > 3000);
+    }
+
+    /// What `SetUp::summed_plane` claims: a plane made from the corners' values directly is
+    /// the barycentric-sum plane but for the sign of a zero, or non-finite where it is — at
+    /// each coefficient and so at each pixel — for whole triangles of either winding.
+    #[test]
+    fn a_plane_from_the_corners_is_the_barycentric_plane_but_for_a_zeros_sign() {
+        let mut rng = Rng(0xC0_12E2);
+        let special = [0.0, -0.0, f32::INFINITY, f32::NAN];
+        let (mut signs, mut non_finite) = (0, 0);
+        for round in 0..4000 {
+            let weights = [0; 3].map(|_| Plane { c: value(&mut rng), dx: value(&mut rng), dy: value(&mut rng) });
+            // Vertex values with a zero of either sign, or now and then an infinity or a NaN.
+            let mut values = [vector(&mut rng), vector(&mut rng), vector(&mut rng)];
+            for v in &mut values {
+                for c in 0..3 {
+                    if rng.next() < 0.15 {
+                        v[c] = special[(rng.next() * if round % 8 == 0 { 4.0 } else { 2.0 }) as usize % 4];
+                    }
+                }
+            }
+            let corners = if round % 2 == 0 { [0, 1, 2] } else { [0, 2, 1] };
+            let exact = attribute_plane(&weights, corners.map(|k| Vec3::AXES[k]), [0, 1, 2], |i| values[i]);
+            let direct = corner_plane(&weights, corners.map(|k| values[k]));
+            let (x, y) = ((rng.next() * 64.0).floor(), (rng.next() * 64.0).floor());
+            for (what, a, b) in [
+                ("c", exact.c, direct.c),
+                ("dx", exact.dx, direct.dx),
+                ("dy", exact.dy, direct.dy),
+                ("at a pixel", exact.at(x, y), direct.at(x, y)),
+            ] {
+                for c in 0..3 {
+                    let (a, b) = (a[c], b[c]);
+                    if a.is_finite() {
+                        assert_eq!(a, b, "{what}[{c}] of round {round}");
+                        signs += (a.to_bits() != b.to_bits()) as u32;
+                    } else {
+                        assert!(!b.is_finite(), "{what}[{c}] of round {round}: {a} and {b}");
+                        non_finite += (a.is_nan() != b.is_nan()) as u32;
+                    }
+                }
+            }
+        }
+        // Both differences occur: the bits are not the same.
+        assert!(signs > 10 && non_finite > 10, "{signs} zeros of another sign, {non_finite} NaN for ±∞");
     }
 
     #[test]
