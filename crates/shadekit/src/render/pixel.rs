@@ -135,8 +135,6 @@ struct SetUp<'a> {
     /// The original triangle's vertices, and the barycentric coordinates of `t`'s corners in it.
     idx: [u32; 3],
     bary: [Vec3; 3],
-    /// For a triangle that was not clipped, the mesh vertex at each of its corners.
-    corners: Option<[u32; 3]>,
     origin: (u32, u32),
     /// The planes of λₖ/wₖ, and their sum: the perspective divisor.
     weights: [Plane<f32>; 3],
@@ -164,8 +162,8 @@ impl SetUp<'_> {
     /// sign, interpolate with [`Self::plane`].
     #[inline(always)]
     fn summed_plane(&self, get: impl Fn(usize) -> Vec3) -> Plane<Vec3> {
-        match self.corners {
-            Some(corners) => corner_plane(&self.weights, corners.map(|i| get(i as usize))),
+        match self.t.original_corners() {
+            Some(corners) => corner_plane(&self.weights, corners.map(|k| Vec3A::from(get(self.idx[k] as usize)))),
             None => self.plane(get),
         }
     }
@@ -229,11 +227,11 @@ fn weight_planes(t: &RasterTriangle, origin: (u32, u32)) -> [Plane<f32>; 3] {
     })
 }
 
-/// The plane of an attribute over a raster triangle from its values at the triangle's corners.
+/// The plane of an attribute over a raster triangle from its values at the triangle's corners,
+/// in 4-lane vectors: the same operations on each component, a third of the instructions.
 #[inline(always)]
-fn corner_plane(w: &[Plane<f32>; 3], values: [Vec3; 3]) -> Plane<Vec3> {
-    // In 4-lane vectors, as in `attribute_plane`.
-    let p = Plane::weighted(w, values.map(Vec3A::from));
+fn corner_plane(w: &[Plane<f32>; 3], values: [Vec3A; 3]) -> Plane<Vec3> {
+    let p = Plane::weighted(w, values);
     Plane { c: p.c.into(), dx: p.dx.into(), dy: p.dy.into() }
 }
 
@@ -242,10 +240,8 @@ fn corner_plane(w: &[Plane<f32>; 3], values: [Vec3; 3]) -> Plane<Vec3> {
 /// in the original).
 #[inline]
 fn attribute_plane(w: &[Plane<f32>; 3], bary: [Vec3; 3], idx: [u32; 3], get: impl Fn(usize) -> Vec3) -> Plane<Vec3> {
-    // In 4-lane vectors: the same operations on each component, a third of the instructions.
     let orig = idx.map(|i| Vec3A::from(get(i as usize)));
-    let p = Plane::weighted(w, bary.map(|b| orig[0] * b.x + orig[1] * b.y + orig[2] * b.z));
-    Plane { c: p.c.into(), dx: p.dx.into(), dy: p.dy.into() }
+    corner_plane(w, bary.map(|b| orig[0] * b.x + orig[1] * b.y + orig[2] * b.z))
 }
 
 impl Prepared<'_> {
@@ -265,8 +261,7 @@ impl Prepared<'_> {
             let m = self.vertex_transform(draw);
             idx.map(|i| m.clip_position(draw.mesh.positions[i as usize]))
         });
-        let corners = t.original_corners().map(|c| c.map(|k| idx[k]));
-        SetUp { t, draw, verts: &pass.vertices[t.draw as usize], idx, bary, corners, origin, weights, divisor }
+        SetUp { t, draw, verts: &pass.vertices[t.draw as usize], idx, bary, origin, weights, divisor }
     }
 
     /// Sets up the shading of visible triangle `id`, one that is not batched
@@ -1052,7 +1047,7 @@ mod tests {
             }
             let corners = if round % 2 == 0 { [0, 1, 2] } else { [0, 2, 1] };
             let exact = attribute_plane(&weights, corners.map(|k| Vec3::AXES[k]), [0, 1, 2], |i| values[i]);
-            let direct = corner_plane(&weights, corners.map(|k| values[k]));
+            let direct = corner_plane(&weights, corners.map(|k| Vec3A::from(values[k])));
             let (x, y) = ((rng.next() * 64.0).floor(), (rng.next() * 64.0).floor());
             for (what, a, b) in [
                 ("c", exact.c, direct.c),
