@@ -94,10 +94,22 @@ fn exp2_in_range(t: f64) -> f64 {
     let n = rounded - ROUND_MAGIC; // round(t), ties to even
     let f = t - n; // exact, |f| ≤ ½
     let r = f * LN_2;
-    let mut poly = EXP_POLY[9];
-    for &c in EXP_POLY[..9].iter().rev() {
-        poly = poly * r + c;
-    }
+    // e^r = 1 + r·q(r), q of degree 8 by Estrin's scheme: pairs of coefficients, then pairs
+    // of pairs, with r², r⁴ and r⁸ made alongside — a dependency chain half as long as
+    // Horner's nine multiply-adds, and the 1 added last so that no rounding near 1 drops r's low bits. The
+    // f32 results are Horner's for every f32 input (the test `exp2_of_every_f32_...`).
+    let c = &EXP_POLY;
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let q01 = c[1] + c[2] * r;
+    let q23 = c[3] + c[4] * r;
+    let q45 = c[5] + c[6] * r;
+    let q67 = c[7] + c[8] * r;
+    let q03 = q01 + q23 * r2;
+    let q47 = q45 + q67 * r2;
+    let q = (q03 + q47 * r4) + c[9] * r8;
+    let poly = c[0] + r * q;
     // 2^n from its exponent field: the low bits of `rounded` hold n (two's complement).
     let scale = f64::from_bits(rounded.to_bits().wrapping_add(1023) << 52);
     poly * scale
@@ -407,6 +419,45 @@ mod tests {
             off += (got != reference) as u32;
         }
         assert!(off < 25, "{off} of 250000 not correctly rounded");
+    }
+
+    /// [`exp2_in_range`] with the polynomial by Horner's rule, as it was until 2026-12-21: the
+    /// reference the Estrin evaluation must match, bit for bit, in f32.
+    fn exp2_by_horner(t: f32) -> f32 {
+        let t = t.clamp(-160.0, 160.0) as f64;
+        let rounded = t + ROUND_MAGIC;
+        let r = (t - (rounded - ROUND_MAGIC)) * LN_2;
+        let poly = EXP_POLY[..9].iter().rev().fold(EXP_POLY[9], |p, &c| p * r + c);
+        (poly * f64::from_bits(rounded.to_bits().wrapping_add(1023) << 52)) as f32
+    }
+
+    /// Whether `exp2` gives Horner's f32 at every `step`-th f32 of [−160, 160]; the count of
+    /// inputs checked.
+    fn exp2_is_horners_at_every(step: usize) -> usize {
+        let top = 160.0f32.to_bits();
+        let mut checked = 0;
+        for sign in [0, 1u32 << 31] {
+            for bits in (0..=top).step_by(step) {
+                let t = f32::from_bits(bits | sign);
+                assert_eq!(exp2(t).to_bits(), exp2_by_horner(t).to_bits(), "exp2({t:e})");
+                checked += 1;
+            }
+        }
+        checked
+    }
+
+    #[test]
+    fn exp2_of_every_128th_f32_is_horners() {
+        // 17 million inputs (a second); the test below checks all of them.
+        assert!(exp2_is_horners_at_every(128) > 16_000_000);
+    }
+
+    /// Every f32 in [−160, 160], 2.1·10⁹ inputs (20 s on one core): by hand, with
+    /// `cargo test --release -p shadekit exp2_of_every_f32 -- --ignored`. Passed 2026-12-21.
+    #[test]
+    #[ignore = "exhaustive: a minute; run by hand after changing exp2"]
+    fn exp2_of_every_f32_is_horners() {
+        assert_eq!(exp2_is_horners_at_every(1), 2 * (160.0f32.to_bits() as usize + 1));
     }
 
     #[test]
