@@ -1048,7 +1048,11 @@ fn camera_errors() {
     assert_invalid(&set("/object/children/0/filmOffset", json!(0.5)), "/object/children/0/filmOffset", "filmOffset");
     assert_invalid(&set("/object/children/0/fov", json!(180)), "/object/children/0/fov", "(0, 180)");
     assert_invalid(&set("/object/children/0/far", json!(0.05)), "/object/children/0/far", "> near");
-    assert_invalid(&set("/object/children/0/aspect", json!(2000)), "/object/children/0/aspect", "aspect");
+    assert_invalid(
+        &set("/object/children/0/aspect", json!(2000)),
+        "/object/children/0/aspect",
+        "the camera's aspect 2000 at the default width of 800 pixels gives image size 800x0: width and height must be at least 1 pixel",
+    );
 
     let options = LoadOptions { camera: Some("nope".into()), ..Default::default() };
     let e = err_with(&doc(), &options);
