@@ -30,7 +30,7 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         limits.check_image_size(w as u64, h as u64).map_err(|e| Failure::BadInput(format!("--size {w}x{h}: {e}")))?;
     }
     let start = Instant::now();
-    let scene = load_scene(&args.input, &LoadOptions { limits, camera: args.camera.clone() })?.scene;
+    let scene = load_scene(&args.input, &LoadOptions { limits, camera: args.camera.clone(), size: args.size })?.scene;
     let options = RenderOptions { size: args.size, threads: args.threads, ..Default::default() };
     let renderer = Renderer::new(&scene, options).map_err(|e| match e {
         RenderError::Threads { .. } => Failure::Other(e.into()),

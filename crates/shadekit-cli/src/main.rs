@@ -75,7 +75,7 @@ fn run_render(args: RenderArgs) -> Result<(), Failure> {
     if let Some([w, h]) = args.size {
         limits.check_image_size(w as u64, h as u64).map_err(|e| Failure::BadInput(format!("--size {w}x{h}: {e}")))?;
     }
-    let options = LoadOptions { limits, camera: args.camera.clone() };
+    let options = LoadOptions { limits, camera: args.camera.clone(), size: args.size };
     let mut scene = load_scene(&args.input, &options)?.scene;
     if let Some(model) = args.model {
         scene.model = model.into();

@@ -73,6 +73,39 @@ fn camera_picks_a_named_camera_and_size_still_overrides() {
     let _ = fs::remove_dir_all(&dir);
 }
 
+/// A camera whose aspect leaves no pixel row at the default 800-pixel width: refused, in one
+/// line naming the file and the field, unless `--size` gives the image size.
+#[test]
+fn an_aspect_without_a_default_size_needs_size() {
+    let dir = scratch("aspect");
+    let mut doc: serde_json::Value = serde_json::from_str(&fs::read_to_string(extras()).unwrap()).unwrap();
+    let wide = doc["object"]["children"]
+        .as_array_mut()
+        .unwrap()
+        .iter_mut()
+        .find(|c| c["name"] == "wide")
+        .expect("the fixture's first camera");
+    wide["aspect"] = serde_json::json!(2000);
+    let input = dir.join("flat.json");
+    fs::write(&input, doc.to_string()).unwrap();
+    let out = dir.join("flat.png");
+    let o = shadekit(&["render", input.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("flat.json: at /object/children/") && err.contains("aspect 2000 at the default width"),
+        "{err}"
+    );
+    assert!(!out.exists(), "no output on error");
+
+    let o = shadekit(&["render", input.to_str().unwrap(), "--size", "200x20", "-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (w, h, _) = shadekit::image::read_png_rgb8(&out).unwrap();
+    assert_eq!((w, h), (200, 20));
+    let _ = fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn unknown_camera_name_is_one_line_and_exit_2() {
     let dir = scratch("bad-camera");

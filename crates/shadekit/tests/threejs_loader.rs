@@ -1053,6 +1053,10 @@ fn camera_errors() {
         "/object/children/0/aspect",
         "the camera's aspect 2000 at the default width of 800 pixels gives image size 800x0: width and height must be at least 1 pixel",
     );
+    // The size would not be used where the caller gives one (`--size`): then the aspect is fine.
+    let sized = LoadOptions { size: Some([64, 32]), ..Default::default() };
+    let loaded = parse_with(&set("/object/children/0/aspect", json!(2000)), &sized).unwrap();
+    assert_eq!(loaded.scene.size, [64, 32]);
 
     let options = LoadOptions { camera: Some("nope".into()), ..Default::default() };
     let e = err_with(&doc(), &options);

@@ -40,18 +40,24 @@ enum Format {
     Obj,
 }
 
-/// How to load: the limits, and (three.js JSON scenes) which camera to view from.
+/// How to load: the limits, (three.js JSON scenes) which camera to view from, and the image
+/// size the scene will be rendered at where it is not its own.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct LoadOptions {
     pub limits: Limits,
     /// The `name` of the camera to use; `None`: the first camera in the tree (depth-first,
     /// pre-order). Only three.js JSON scenes have several; for other files it is an error.
     pub camera: Option<String>,
+    /// The image size that replaces the scene's (the CLI's `--size`, checked against the
+    /// limits by the caller). A three.js scene's size otherwise follows its camera's aspect at
+    /// 800 pixels wide, and an aspect that gives no valid size there is an error only when
+    /// that size would be used.
+    pub size: Option<[u32; 2]>,
 }
 
 impl LoadOptions {
     pub fn new(limits: Limits) -> Self {
-        LoadOptions { limits, camera: None }
+        LoadOptions { limits, camera: None, size: None }
     }
 }
 

@@ -197,11 +197,18 @@ pub(crate) fn parse(value: &Json, options: &LoadOptions) -> Res<Parsed> {
             let n = &tree.nodes[i];
             let (projection, aspect, blame) = objects::projection(&n.obj, &n.at)?;
             scene.camera = Some(Camera { projection, world: n.world });
-            let height = (WIDTH as f64 / aspect).round();
-            options.limits.check_image_size(WIDTH as u64, height as u64).map_err(|m| {
-                blame.err(format!("the camera's aspect {aspect} at the default width of {WIDTH} pixels gives {m}"))
-            })?;
-            scene.size = [WIDTH, height as u32];
+            scene.size = match options.size {
+                Some(size) => size,
+                None => {
+                    let height = (WIDTH as f64 / aspect).round();
+                    options.limits.check_image_size(WIDTH as u64, height as u64).map_err(|m| {
+                        blame.err(format!(
+                            "the camera's aspect {aspect} at the default width of {WIDTH} pixels gives {m}"
+                        ))
+                    })?;
+                    [WIDTH, height as u32]
+                }
+            };
             n.layers
         }
         None => {
