@@ -218,21 +218,31 @@ fn powering_base(x: f32) -> f64 {
     }
 }
 
-/// [`pow_whole_lanes`] where every lane has the exponent `n`: the same products, with the
-/// choice of each bit made once for all lanes instead of a select per lane (three multiplies
-/// and no selects instead of six and six for `n` = 50, say).
+/// [`pow_whole_lanes`] where every lane has the exponent `n` (≥ 1): the same products, with the
+/// choice of each bit made once for all lanes instead of a select per lane. The powering starts
+/// at `n`'s lowest set bit, as `x^(2^k)` itself rather than `1 · x^(2^k)` (the same value: a
+/// product by 1 is exact), and squares no further than its highest: for `n` = 50, five squarings
+/// and two multiplies instead of six and six.
 #[inline(always)]
 pub fn pow_whole_uniform<const K: usize>(x: [f32; K], n: u32) -> [f32; K] {
+    debug_assert!(n >= 1);
     let mut base = x.map(powering_base);
-    let mut r = [1.0f64; K];
-    for bit in 0..u32::BITS - n.leading_zeros() {
+    let square = |base: &mut [f64; K]| {
+        for b in base.iter_mut() {
+            *b *= *b;
+        }
+    };
+    let lowest = n.trailing_zeros();
+    for _ in 0..lowest {
+        square(&mut base);
+    }
+    let mut r = base;
+    for bit in lowest + 1..u32::BITS - n.leading_zeros() {
+        square(&mut base);
         if (n >> bit) & 1 != 0 {
             for k in 0..K {
                 r[k] *= base[k];
             }
-        }
-        for b in base.iter_mut() {
-            *b *= *b;
         }
     }
     r.map(|r| r as f32)
