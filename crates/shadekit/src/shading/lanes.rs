@@ -286,9 +286,13 @@ mod tests {
     /// Every kind of light and falloff the kernels specialise on.
     fn lights(model: LightingModel) -> LightSet {
         let falloffs = match model {
-            LightingModel::ThreeJs => [0.0, 1.0, 2.0, 1.7].map(|decay| Falloff::Physical { distance: 6.0, decay }),
+            // The cutoff's window with each exponent, and three.js's default (no cutoff, the
+            // inverse square).
+            LightingModel::ThreeJs => [(6.0, 0.0), (6.0, 1.0), (6.0, 2.0), (6.0, 1.7), (0.0, 2.0)]
+                .map(|(distance, decay)| Falloff::Physical { distance, decay }),
             LightingModel::Textbook => {
-                [[1.0, 0.2, 0.05], [1.0, 0.0, 0.0], [0.5, 0.1, 0.0], [1.0, 0.0, 0.3]].map(Falloff::Polynomial)
+                [[1.0, 0.2, 0.05], [1.0, 0.0, 0.0], [0.5, 0.1, 0.0], [1.0, 0.0, 0.3], [0.2, 0.0, 1.0]]
+                    .map(Falloff::Polynomial)
             }
         };
         let mut set = LightSet {

@@ -82,8 +82,7 @@ impl Falloff {
 /// `distance > 0` (selected, not branched on, so lane loops stay branch-free).
 #[inline(always)]
 pub(crate) fn physical_attenuation(d_decay: f32, d: f32, distance: f32) -> f32 {
-    let d_decay = if d_decay > 0.01 { d_decay } else { 0.01 }; // f32::max, NaN → 0.01
-    let a = 1.0 / d_decay;
+    let a = uncut_attenuation(d_decay);
     let r = d / distance;
     let w = (1.0 - r * r * r * r).clamp(0.0, 1.0);
     if distance > 0.0 {
@@ -91,6 +90,15 @@ pub(crate) fn physical_attenuation(d_decay: f32, d: f32, distance: f32) -> f32 {
     } else {
         a
     }
+}
+
+/// [`physical_attenuation`] of a light without a cutoff (`distance` not above 0), `1 /
+/// max(d^decay, 0.01)`: the same value, without the window's division and powers, which a
+/// lane loop computes before selecting them away.
+#[inline(always)]
+pub(crate) fn uncut_attenuation(d_decay: f32) -> f32 {
+    let d_decay = if d_decay > 0.01 { d_decay } else { 0.01 }; // f32::max, NaN → 0.01
+    1.0 / d_decay
 }
 
 /// `textbook`: `1 / (k_c + k_l·d + k_q·d²)`.
@@ -101,12 +109,19 @@ pub(crate) fn polynomial_attenuation([kc, kl, kq]: [f32; 3], d: f32) -> f32 {
 
 /// Runs `$body` with `$att` bound to a closure `d ↦ attenuation at distance d` specialised to
 /// the falloff's kind, so the choice (and the common exponents 0, 1, 2, computed exactly
-/// rather than through `pow`) is made once per light, outside any loop over points.
+/// rather than through `pow`, and three.js's default of no cutoff) is made once per light,
+/// outside any loop over points.
 macro_rules! with_attenuation {
     ($falloff:expr, |$att:ident| $body:expr) => {{
-        use crate::shading::lights::{physical_attenuation, polynomial_attenuation, Falloff};
+        use crate::shading::lights::{physical_attenuation, polynomial_attenuation, uncut_attenuation, Falloff};
         use crate::shading::transcendental::pow;
         match $falloff {
+            // three.js's default for point and spot lights: the inverse square, no cutoff (its
+            // test `distance > 0` fails, NaN included).
+            Falloff::Physical { distance, decay } if decay == 2.0 && (distance <= 0.0 || distance.is_nan()) => {
+                let $att = |d: f32| uncut_attenuation(d * d);
+                $body
+            }
             Falloff::Physical { distance, decay } if decay == 0.0 => {
                 let $att = |d: f32| physical_attenuation(1.0, d, distance);
                 $body
@@ -222,6 +237,26 @@ mod tests {
         let w = Falloff::Physical { distance: 4.0, decay: 0.0 };
         assert_eq!(w.at(4.0), 0.0);
         assert!((w.at(2.0) - (1.0f32 - 1.0 / 16.0).powi(2)).abs() < 1e-7);
+    }
+
+    #[test]
+    fn no_cutoff_is_the_windowed_formula_without_the_window() {
+        let distances = [0.0, -0.0, -3.0, f32::NAN, f32::NEG_INFINITY];
+        let mut d = 1e-4f32;
+        while d < 1e6 {
+            for x in [d, d.next_up(), 0.1, 0.1f32.next_down()] {
+                for &distance in &distances {
+                    let general = physical_attenuation(x * x, x, distance);
+                    assert_eq!(uncut_attenuation(x * x).to_bits(), general.to_bits(), "d {x}, distance {distance}");
+                    let f = Falloff::Physical { distance, decay: 2.0 };
+                    assert_eq!(f.at(x).to_bits(), general.to_bits(), "d {x}, distance {distance}");
+                }
+            }
+            d *= 1.01;
+        }
+        for x in [0.0, f32::INFINITY, f32::NAN] {
+            assert_eq!(uncut_attenuation(x * x).to_bits(), physical_attenuation(x * x, x, 0.0).to_bits(), "{x}");
+        }
     }
 
     #[test]
