@@ -241,21 +241,21 @@ mod tests {
 
     #[test]
     fn no_cutoff_is_the_windowed_formula_without_the_window() {
-        let distances = [0.0, -0.0, -3.0, f32::NAN, f32::NEG_INFINITY];
+        // Distances from 10⁻⁴ to 10⁶ in 1 % steps and their neighbours, those where d² meets
+        // the 0.01 floor, and the non-finite ones; every cutoff that three.js takes as none.
+        let mut ds = vec![0.0, 0.1f32.next_down(), 0.1, 0.1f32.next_up(), f32::INFINITY, f32::NAN];
         let mut d = 1e-4f32;
         while d < 1e6 {
-            for x in [d, d.next_up(), 0.1, 0.1f32.next_down()] {
-                for &distance in &distances {
-                    let general = physical_attenuation(x * x, x, distance);
-                    assert_eq!(uncut_attenuation(x * x).to_bits(), general.to_bits(), "d {x}, distance {distance}");
-                    let f = Falloff::Physical { distance, decay: 2.0 };
-                    assert_eq!(f.at(x).to_bits(), general.to_bits(), "d {x}, distance {distance}");
-                }
-            }
+            ds.extend([d, d.next_up()]);
             d *= 1.01;
         }
-        for x in [0.0, f32::INFINITY, f32::NAN] {
-            assert_eq!(uncut_attenuation(x * x).to_bits(), physical_attenuation(x * x, x, 0.0).to_bits(), "{x}");
+        for distance in [0.0, -0.0, -3.0, f32::NAN, f32::NEG_INFINITY] {
+            for &d in &ds {
+                let general = physical_attenuation(d * d, d, distance);
+                assert_eq!(uncut_attenuation(d * d).to_bits(), general.to_bits(), "d {d}, distance {distance}");
+                let f = Falloff::Physical { distance, decay: 2.0 };
+                assert_eq!(f.at(d).to_bits(), general.to_bits(), "d {d}, distance {distance}");
+            }
         }
     }
 
