@@ -76,6 +76,9 @@ pub struct Lanes<const N: usize> {
     /// (kept beside it so that the kernels need not convert it per light).
     pub whole_shininess: [u32; N],
     pub has_specular: [bool; N],
+    /// [`threejs::lobe_is_bounded`] of the material: kept beside it so that the threejs kernel
+    /// need not test the material per light and lane.
+    pub lobe_bounded: [bool; N],
     /// The textbook model's coefficients.
     pub ka: [f32; N],
     pub kd: [f32; N],
@@ -98,6 +101,7 @@ impl<const N: usize> Default for Lanes<N> {
             shininess: [0.0; N],
             whole_shininess: [0; N],
             has_specular: [false; N],
+            lobe_bounded: [false; N],
             ka: [0.0; N],
             kd: [0.0; N],
             ks: [0.0; N],
@@ -125,6 +129,7 @@ impl<const N: usize> Lanes<N> {
         self.shininess[i] = m.shininess;
         self.whole_shininess[i] = whole_exponent(m.shininess);
         self.has_specular[i] = m.kind == MaterialKind::Phong;
+        self.lobe_bounded[i] = threejs::lobe_is_bounded(m.shininess, m.specular);
         self.ka[i] = m.ka;
         self.kd[i] = m.kd;
         self.ks[i] = m.ks;
@@ -139,6 +144,7 @@ impl<const N: usize> Lanes<N> {
         self.shininess[r.clone()].fill(m.shininess);
         self.whole_shininess[r.clone()].fill(whole_exponent(m.shininess));
         self.has_specular[r.clone()].fill(m.kind == MaterialKind::Phong);
+        self.lobe_bounded[r.clone()].fill(threejs::lobe_is_bounded(m.shininess, m.specular));
         self.ka[r.clone()].fill(m.ka);
         self.kd[r.clone()].fill(m.kd);
         self.ks[r].fill(m.ks);

@@ -72,22 +72,23 @@ fn direct_diffuse<const N: usize, const FIRST: bool>(
 /// [`shininess_powers`] computes at a time).
 const SKIP_CHUNK: usize = POW_CHUNK;
 
+/// Whether a material's lobe factor other than `NH^s` — the Fresnel term times the
+/// normalisation, `F · (s/2 + 1)/(4π)` — is certainly finite: |F| ≤ max(|f0|, 1) ≤ 1e6, and
+/// (s/2 + 1)/(4π) ≤ 4e28 for s ≤ 1e30 (times NH^s ≤ 1 for NH in [0, 1]), so their product
+/// stays finite ([`Lanes::lobe_bounded`]).
+pub(crate) fn lobe_is_bounded(shininess: f32, f0: Vec3) -> bool {
+    (shininess <= 1e30) & (f0.x.abs() <= 1e6) & (f0.y.abs() <= 1e6) & (f0.z.abs() <= 1e6)
+}
+
 /// Whether lane `i`'s specular sum stays exactly as it is for the light `t` was filled for:
 /// the light does not reach it, or its material has no lobe, or its irradiance is ±0 (it faces
-/// away) while the lobe's other factor is certainly finite, so that the lobe is ±0 — and a sum
-/// that starts at +0 and only adds such terms is never −0, so adding ±0 leaves its bits.
+/// away) while the lobe's other factor is certainly finite (a finite NH and VH, and
+/// [`lobe_is_bounded`]), so that the lobe is ±0 — and a sum that starts at +0 and only adds
+/// such terms is never −0, so adding ±0 leaves its bits.
 #[inline(always)]
 fn adds_nothing<const N: usize>(b: &Lanes<N>, t: &DirectTerms<N>, i: usize) -> bool {
     let irradiance = t.irradiance.get(i);
-    let f0 = b.specular_color.get(i);
-    // |F| ≤ max(|f0|, 1) ≤ 1e6 and g·d = (s/2 + 1)/(4π)·NH^s ≤ 4e28 for NH ∈ [0, 1] and
-    // s ≤ 1e30: their product stays finite.
-    let finite_factor = t.nh[i].is_finite()
-        & t.vh[i].is_finite()
-        & (b.shininess[i] <= 1e30)
-        & (f0.x.abs() <= 1e6)
-        & (f0.y.abs() <= 1e6)
-        & (f0.z.abs() <= 1e6);
+    let finite_factor = t.nh[i].is_finite() & t.vh[i].is_finite() & b.lobe_bounded[i];
     let dark = (irradiance.x == 0.0) & (irradiance.y == 0.0) & (irradiance.z == 0.0);
     !t.on[i] | !b.has_specular[i] | (dark & finite_factor)
 }
@@ -304,6 +305,7 @@ mod tests {
         (t.nh[37], b.shininess[37], b.specular_color.x[37]) = (1.0, 3e38, 100.0);
         (t.nh[55], b.shininess[55], b.specular_color.x[55]) = (1.0, 100.0, 3e38);
         b.whole_shininess = b.shininess.map(whole_exponent);
+        b.lobe_bounded = std::array::from_fn(|i| lobe_is_bounded(b.shininess[i], b.specular_color.get(i)));
         let lit = same_bits_as_the_plain_loop(&b, &t);
         assert!((0..16).all(|i| adds_nothing(&b, &t, i)), "chunk 0 is skipped");
         for (chunk, lane) in [(1, 20), (2, 37), (3, 55)] {
@@ -331,6 +333,7 @@ mod tests {
             };
         }
         b.whole_shininess = b.shininess.map(whole_exponent);
+        b.lobe_bounded = std::array::from_fn(|i| lobe_is_bounded(b.shininess[i], b.specular_color.get(i)));
         same_bits_as_the_plain_loop(&b, &t);
     }
 
