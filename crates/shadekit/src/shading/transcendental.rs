@@ -96,8 +96,9 @@ fn exp2_in_range(t: f64) -> f64 {
     let r = f * LN_2;
     // e^r = 1 + r·q(r), q of degree 8 by Estrin's scheme: pairs of coefficients, then pairs
     // of pairs, with r², r⁴ and r⁸ made alongside — a dependency chain half as long as
-    // Horner's nine multiply-adds, and the 1 added last so that no rounding near 1 drops r's low bits. The
-    // f32 results are Horner's for every f32 input (the test `exp2_of_every_f32_...`).
+    // Horner's nine multiply-adds — and the 1 added last, so that no rounding near 1 drops
+    // r's low bits. The f32 results are Horner's for every f32 input (the test
+    // `exp2_of_every_f32_is_horners`).
     let c = &EXP_POLY;
     let r2 = r * r;
     let r4 = r2 * r2;
@@ -222,7 +223,7 @@ fn powering_base(x: f32) -> f64 {
 /// choice of each bit made once for all lanes instead of a select per lane. The powering starts
 /// at `n`'s lowest set bit, as `x^(2^k)` itself rather than `1 · x^(2^k)` (the same value: a
 /// product by 1 is exact), and squares no further than its highest: for `n` = 50, five squarings
-/// and two multiplies instead of six and six.
+/// and two multiplies instead of six and three.
 #[inline(always)]
 pub fn pow_whole_uniform<const K: usize>(x: [f32; K], n: u32) -> [f32; K] {
     debug_assert!(n >= 1);
@@ -465,7 +466,7 @@ mod tests {
     /// Every f32 in [−160, 160], 2.1·10⁹ inputs (20 s on one core): by hand, with
     /// `cargo test --release -p shadekit exp2_of_every_f32 -- --ignored`. Passed 2026-12-21.
     #[test]
-    #[ignore = "exhaustive: a minute; run by hand after changing exp2"]
+    #[ignore = "exhaustive: 20 s in release; run by hand after changing exp2"]
     fn exp2_of_every_f32_is_horners() {
         assert_eq!(exp2_is_horners_at_every(1), 2 * (160.0f32.to_bits() as usize + 1));
     }
