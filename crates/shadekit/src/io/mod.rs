@@ -48,10 +48,11 @@ pub struct LoadOptions {
     /// The `name` of the camera to use; `None`: the first camera in the tree (depth-first,
     /// pre-order). Only three.js JSON scenes have several; for other files it is an error.
     pub camera: Option<String>,
-    /// The image size that replaces the scene's (the CLI's `--size`, checked against the
-    /// limits by the caller). A three.js scene's size otherwise follows its camera's aspect at
-    /// 800 pixels wide, and an aspect that gives no valid size there is an error only when
-    /// that size would be used.
+    /// The image size the scene will be rendered at instead of its own (the CLI's `--size`,
+    /// checked against the limits by the caller). A three.js scene, whose size otherwise
+    /// follows its camera's aspect at 800 pixels wide, takes it as its size, so an aspect that
+    /// gives no valid size there is an error only when that size would be used. Other formats
+    /// keep the size they give (the renderer's `RenderOptions::size` replaces it).
     pub size: Option<[u32; 2]>,
 }
 
