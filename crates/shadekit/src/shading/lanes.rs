@@ -76,8 +76,9 @@ pub struct Lanes<const N: usize> {
     /// (kept beside it so that the kernels need not convert it per light).
     pub whole_shininess: [u32; N],
     pub has_specular: [bool; N],
-    /// [`threejs::lobe_is_bounded`] of the material: kept beside it so that the threejs kernel
-    /// need not test the material per light and lane.
+    /// Whether the material's lobe factor other than `NH^s` is certainly finite (shininess ≤
+    /// 1e30, |f0| ≤ 1e6: `threejs::lobe_is_bounded`), kept beside it so that the threejs
+    /// kernel need not test the material per light and lane.
     pub lobe_bounded: [bool; N],
     /// The textbook model's coefficients.
     pub ka: [f32; N],
