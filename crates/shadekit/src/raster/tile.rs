@@ -363,18 +363,23 @@ impl SmallBox<'_> {
         // padding needs (the offsets from the box's origin then start below 0: masked off).
         let start = self.origin.min(self.stride - W);
         let base = start as i32 - self.origin as i32;
-        // Per row of the box (at most DEPTH_CHUNK / 4): the edge values at its first column,
-        // in f32 (exact, as in the narrow rows: see SMALL_EXTENT), and the depth there.
-        let mut e_row = [[0f32; 3]; DEPTH_CHUNK / 4];
-        let mut z_row = [0f64; DEPTH_CHUNK / 4];
+        // Per lane, its row's edge values at the box's first column, in f32 (exact, as in the
+        // narrow rows: see SMALL_EXTENT), and the depth there: each row's values written to
+        // its W lanes, so that the lane loop loads them as vectors (indexed by row there, they
+        // were gathered lane by lane: 6 % of a sphere-1m-gouraud frame).
+        let mut e_lane = [[0f32; DEPTH_CHUNK]; 3];
+        let mut z_lane = [0f64; DEPTH_CHUNK];
         let mut e = s.row;
         // Every row of the chunk, those below the box included (masked off, and within the
         // buffers' padding rows where the box ends at the tile's last row): loops of a constant
         // count, unrolled, instead of ones the box's height ends.
         let loop_rows = DEPTH_CHUNK / W;
         for r in 0..loop_rows {
-            e_row[r] = e.map(|e| e as f32);
-            z_row[r] = e[0] as f64 * self.z[0] + e[1] as f64 * self.z[1] + e[2] as f64 * self.z[2];
+            let lanes = r * W..(r + 1) * W;
+            for k in 0..3 {
+                e_lane[k][lanes.clone()].fill(e[k] as f32);
+            }
+            z_lane[lanes].fill(e[0] as f64 * self.z[0] + e[1] as f64 * self.z[1] + e[2] as f64 * self.z[2]);
             for (e, step) in e.iter_mut().zip(s.step_y) {
                 *e += step;
             }
@@ -389,9 +394,8 @@ impl SmallBox<'_> {
         let (mut new_d, mut new_v) = (old_d, old_v);
         for j in 0..DEPTH_CHUNK {
             let (r, i) = (j / W, base + (j % W) as i32);
-            let e = e_row[r];
-            let edge = |k: usize| e[k] + step_x[k] * i as f32 >= bias[k];
-            let z = (z_row[r] + self.dz * i as f64) as f32;
+            let edge = |k: usize| e_lane[k][j] + step_x[k] * i as f32 >= bias[k];
+            let z = (z_lane[j] + self.dz * i as f64) as f32;
             let pass = (i >= 0) & (i < columns) & (r < rows) & edge(0) & edge(1) & edge(2) & (z <= old_d[j]);
             new_d[j] = if pass { z } else { old_d[j] };
             new_v[j] = if pass { self.position } else { old_v[j] };
