@@ -249,10 +249,35 @@ impl Viewport {
         // band keeps |c·256| far below 2^31, where adding ±0.5 and truncating is exact).
         let snap = |c: f32| {
             let v = c as f64 * SUBPIXEL_ONE as f64;
-            (v + if v >= 0.0 { 0.5 } else { -0.5 }) as i32
+            truncate_to_i32(v + if v >= 0.0 { 0.5 } else { -0.5 })
         };
         (snap(wx), snap(wy), nz * 0.5 + 0.5, inv_w)
     }
+}
+
+/// 1.5·2⁵²: adding it to an f64 below 2⁵¹ in magnitude rounds it to an integer (ties to even),
+/// which is then the low bits of the sum's bit pattern.
+const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+
+/// `t as i32` for |t| < 2³¹ (what set-up's coordinates are), in operations that vectorise:
+/// Rust's saturating `as i32` from f64 (NaN to 0, clamped to the i32 range) was compiled lane
+/// by lane in the vertex stage's loop (a compare, a conditional move and a clamp per
+/// coordinate). Here `t` is rounded to the nearest integer `k`, stepped toward zero where that
+/// went past `t`, and read from the low 32 bits of `k + 1.5·2⁵²`, all exact in that range;
+/// other values give garbage, as for a vertex outside the clip volume, whose coordinates are
+/// never used.
+#[inline(always)]
+fn truncate_to_i32(t: f64) -> i32 {
+    let k = (t + ROUND_MAGIC) - ROUND_MAGIC;
+    // One step toward zero where rounding went past `t`.
+    let k = if t >= 0.0 && k > t {
+        k - 1.0
+    } else if t < 0.0 && k < t {
+        k + 1.0
+    } else {
+        k
+    };
+    (k + ROUND_MAGIC).to_bits() as u32 as i32
 }
 
 /// Sets up triangle number `triangle` of draw `d`, given in clip space, appending 0 or more
@@ -518,6 +543,27 @@ mod tests {
 
     fn ndc(x: f32, y: f32) -> Vec4 {
         Vec4::new(x, y, 0.0, 1.0)
+    }
+
+    #[test]
+    fn truncation_to_i32_is_the_cast_within_the_i32_range() {
+        let mut rng = crate::test_rng::Rng(0x7e57_c0de);
+        let mut values = vec![0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.3, -0.3, 0.7, -0.7, 1e-300, -1e-300];
+        // Just inside the range, and whole numbers, halves and near-halves of every size.
+        values.extend([2147483647.0, 2147483646.75, -2147483648.0, -2147483647.5]);
+        for e in 0..31 {
+            let m = (1u64 << e) as f64;
+            for t in [m, m - 0.5, m + 0.5, m - 1e-9 * m, m + 0.25, m - 0.75] {
+                values.extend([t, -t]);
+            }
+        }
+        for _ in 0..100_000 {
+            let magnitude = (2f64).powf(rng.next() as f64 * 31.0);
+            values.push((rng.next() as f64 * 2.0 - 1.0) * magnitude);
+        }
+        for t in values.into_iter().filter(|t| t.abs() < 2147483648.0) {
+            assert_eq!(truncate_to_i32(t), t as i32, "{t:?}");
+        }
     }
 
     #[test]
