@@ -300,7 +300,7 @@ pub fn setup_triangle(clip: [Vec4; 3], d: &DrawSetup, triangle: u32, out: &mut V
 
 /// [`setup_triangle`] for a triangle whose three vertices are all inside the clip volume
 /// (`v[k].inside()`), from their [`project_vertex`] results: the same raster triangle.
-#[inline]
+#[inline(always)]
 pub fn setup_projected(v: [&ProjectedVertex; 3], d: &DrawSetup, triangle: u32, out: &mut Vec<RasterTriangle>) {
     debug_assert!(v.iter().all(|p| p.inside()));
     // The one-piece case of `setup_polygon`, written out: this is the path of nearly every
@@ -451,54 +451,55 @@ fn centre_count([x0, y0, x1, y1]: [i64; 4]) -> i64 {
     (x1 - x0 + 1) * (y1 - y0 + 1)
 }
 
-crate::shading::lanes::simd_dispatch! {
-    /// Whether the triangle of corners `x`, `y` covers the centre of a pixel of `bounds`
-    /// (inclusive, at most [`SMALL_BOX_CENTRES`] centres): all three edge functions there at
-    /// least their fill-rule bias, the tile rasterizer's test. The three edges side by side in
-    /// f64 vector lanes (exact: see `SMALL_BOX_EXACT`), over four candidate centres, the first
-    /// `count` of the box's in row order — candidate `m` at `(m mod w, m div w)` pixels from
-    /// the first for a box `w` wide, the edge values stepped from there — branch-free.
-    fn covers_a_centre(x: [i32; 3], y: [i32; 3], [x0, y0, x1, y1]: [i64; 4]) -> bool {
-        let count = centre_count([x0, y0, x1, y1]);
-        debug_assert!((1..=SMALL_BOX_CENTRES).contains(&count));
-        // Lane k: edge k, from corner (k + 1) mod 3 to corner (k + 2) mod 3; lane 3 repeats
-        // edge 0, to fill the vector.
-        const FROM: [usize; 4] = [1, 2, 0, 1];
-        const TO: [usize; 4] = [2, 0, 1, 2];
-        let (cx, cy) = ((x0 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2) as f64, (y0 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2) as f64);
-        let (mut e, mut step_x, mut step_y, mut bias) = ([0f64; 4], [0f64; 4], [0f64; 4], [0f64; 4]);
-        for l in 0..4 {
-            let (ax, ay) = (x[FROM[l]] as f64, y[FROM[l]] as f64);
-            let (dx, dy) = (x[TO[l]] as f64 - ax, y[TO[l]] as f64 - ay);
-            e[l] = dx * (cy - ay) - dy * (cx - ax);
-            (step_x[l], step_y[l]) = (-dy * SUBPIXEL_ONE as f64, dx * SUBPIXEL_ONE as f64);
-            bias[l] = if is_top_left(dx, dy) { 0.0 } else { 1.0 };
-        }
-        // Candidate m's offsets from the first centre, per box width.
-        const AT: [[(f64, f64); 4]; 4] = {
-            let mut at = [[(0.0, 0.0); 4]; 4];
-            let mut w = 1;
-            while w <= 4 {
-                let mut m = 0;
-                while m < 4 {
-                    at[w - 1][m] = ((m % w) as f64, (m / w) as f64);
-                    m += 1;
-                }
-                w += 1;
-            }
-            at
-        };
-        let at = &AT[(x1 - x0) as usize];
-        let mut covered = false;
-        for (m, &(i, j)) in at.iter().enumerate() {
-            let mut inside = true;
-            for l in 0..4 {
-                inside &= e[l] + i * step_x[l] + j * step_y[l] >= bias[l];
-            }
-            covered |= inside & ((m as i64) < count);
-        }
-        covered
+/// Whether the triangle of corners `x`, `y` covers the centre of a pixel of `bounds`
+/// (inclusive, at most [`SMALL_BOX_CENTRES`] centres): all three edge functions there at
+/// least their fill-rule bias, the tile rasterizer's test. The three edges side by side in
+/// f64 vector lanes (exact: see `SMALL_BOX_EXACT`), over four candidate centres, the first
+/// `count` of the box's in row order — candidate `m` at `(m mod w, m div w)` pixels from
+/// the first for a box `w` wide, the edge values stepped from there — branch-free. Inline, so
+/// that it is compiled for the instruction set of the set-up loop it is in (the geometry pass's
+/// is dispatched), without a call per triangle.
+#[inline(always)]
+fn covers_a_centre(x: [i32; 3], y: [i32; 3], [x0, y0, x1, y1]: [i64; 4]) -> bool {
+    let count = centre_count([x0, y0, x1, y1]);
+    debug_assert!((1..=SMALL_BOX_CENTRES).contains(&count));
+    // Lane k: edge k, from corner (k + 1) mod 3 to corner (k + 2) mod 3; lane 3 repeats
+    // edge 0, to fill the vector.
+    const FROM: [usize; 4] = [1, 2, 0, 1];
+    const TO: [usize; 4] = [2, 0, 1, 2];
+    let (cx, cy) = ((x0 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2) as f64, (y0 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2) as f64);
+    let (mut e, mut step_x, mut step_y, mut bias) = ([0f64; 4], [0f64; 4], [0f64; 4], [0f64; 4]);
+    for l in 0..4 {
+        let (ax, ay) = (x[FROM[l]] as f64, y[FROM[l]] as f64);
+        let (dx, dy) = (x[TO[l]] as f64 - ax, y[TO[l]] as f64 - ay);
+        e[l] = dx * (cy - ay) - dy * (cx - ax);
+        (step_x[l], step_y[l]) = (-dy * SUBPIXEL_ONE as f64, dx * SUBPIXEL_ONE as f64);
+        bias[l] = if is_top_left(dx, dy) { 0.0 } else { 1.0 };
     }
+    // Candidate m's offsets from the first centre, per box width.
+    const AT: [[(f64, f64); 4]; 4] = {
+        let mut at = [[(0.0, 0.0); 4]; 4];
+        let mut w = 1;
+        while w <= 4 {
+            let mut m = 0;
+            while m < 4 {
+                at[w - 1][m] = ((m % w) as f64, (m / w) as f64);
+                m += 1;
+            }
+            w += 1;
+        }
+        at
+    };
+    let at = &AT[(x1 - x0) as usize];
+    let mut covered = false;
+    for (m, &(i, j)) in at.iter().enumerate() {
+        let mut inside = true;
+        for l in 0..4 {
+            inside &= e[l] + i * step_x[l] + j * step_y[l] >= bias[l];
+        }
+        covered |= inside & ((m as i64) < count);
+    }
+    covered
 }
 
 /// [`covers_a_centre`]'s edge values are exact in f64: at a pixel centre within 4 pixels of the
