@@ -77,14 +77,14 @@ fn triangles(mesh: &Mesh, s: &Scene, v: &VertexOutput) -> Vec<RasterTriangle> {
     let d = DrawSetup { viewport: &viewport, cull: Cull::Back, mirrored: false, draw: 0 };
     let m = vertex_transform(s);
     let mut out = Vec::new();
-    for (t, idx) in mesh.indices.chunks_exact(3).enumerate() {
-        let idx = [idx[0] as usize, idx[1] as usize, idx[2] as usize];
-        let screen = idx.map(|i| &v.screen[i]);
+    for idx in mesh.indices.chunks_exact(3) {
+        let idx = [idx[0], idx[1], idx[2]];
+        let screen = idx.map(|i| &v.screen[i as usize]);
         if screen.iter().all(|p| p.inside()) {
-            setup_projected(screen, &d, t as u32, &mut out);
+            setup_projected(screen, &d, idx, &mut out);
         } else {
-            let clip = idx.map(|i| m.clip_position(mesh.positions[i]));
-            setup_triangle(clip, &d, t as u32, &mut out);
+            let clip = idx.map(|i| m.clip_position(mesh.positions[i as usize]));
+            setup_triangle(clip, &d, idx, &mut out);
         }
     }
     out

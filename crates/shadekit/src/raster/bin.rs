@@ -149,7 +149,7 @@ mod tests {
                 let (x, y, s) = (next(), next(), next().abs() * 0.5);
                 let v = |dx: f32, dy: f32| Vec4::new(x + dx * s, y + dy * s, 0.0, 1.0);
                 let d = DrawSetup { viewport: &viewport, cull: Cull::None, mirrored: false, draw: 0 };
-                setup_triangle([v(0.0, 0.0), v(1.0, 0.0), v(0.0, 1.0)], &d, 0, &mut chunk);
+                setup_triangle([v(0.0, 0.0), v(1.0, 0.0), v(0.0, 1.0)], &d, [0, 1, 2], &mut chunk);
             }
             chunks.push(chunk);
         }

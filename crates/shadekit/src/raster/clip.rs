@@ -18,10 +18,13 @@ pub struct ClipVertex {
     pub bary: Vec3,
 }
 
-/// A clipped polygon: at most 3 + one vertex per plane.
+/// The most corners clipping leaves: 3 + one per plane.
+pub const MAX_CLIPPED_CORNERS: usize = 9;
+
+/// A clipped polygon: at most [`MAX_CLIPPED_CORNERS`] vertices.
 #[derive(Clone, Copy, Debug)]
 pub struct Polygon {
-    pub vertices: [ClipVertex; 9],
+    pub vertices: [ClipVertex; MAX_CLIPPED_CORNERS],
     pub len: usize,
 }
 

@@ -13,8 +13,8 @@ pub fn coverage_counts(triangles: &[[Vec4; 3]], width: u32, height: u32) -> Vec<
     let viewport = Viewport { width, height };
     let setup = DrawSetup { viewport: &viewport, cull: Cull::None, mirrored: false, draw: 0 };
     let mut raster = Vec::new();
-    for (i, t) in triangles.iter().enumerate() {
-        setup_triangle(*t, &setup, i as u32, &mut raster);
+    for (i, t) in (0..).zip(triangles) {
+        setup_triangle(*t, &setup, [3 * i, 3 * i + 1, 3 * i + 2], &mut raster);
     }
     count(&raster, width, height)
 }

@@ -7,7 +7,7 @@
 //! (in y-down space, for positive area: a *top* edge runs in +x with dy = 0, a *left* edge has
 //! dy < 0), so edges shared by two triangles are covered exactly once.
 
-use super::clip::{clip_triangle, is_inside_xyzw, ClipVertex, Clipped, GUARD_BAND};
+use super::clip::{clip_triangle, is_inside_xyzw, ClipVertex, Clipped, GUARD_BAND, MAX_CLIPPED_CORNERS};
 use super::SUBPIXEL_ONE;
 use glam::{Vec3, Vec4};
 
@@ -25,11 +25,13 @@ pub enum Cull {
 ///
 /// Within one cache line (64 bytes): a frame holds one per visible piece of every mesh. What
 /// is cheap to recompute is not stored: the area and the pixel bounds come from the vertices,
-/// the two flags share a word with the triangle number, and the barycentric coordinates of the
-/// corners in the original triangle are the original vertices (possibly with the last two
-/// swapped), or for a piece of a clipped triangle, found again by clipping the original (see
-/// [`RasterTriangle::bary`]). Nothing is owned, so a frame's triangles are plain data:
-/// emptying their chunks for the next frame costs nothing per triangle.
+/// the flags and the piece share a word with the draw index, and the barycentric coordinates
+/// of the corners in the original triangle are the original vertices (possibly with the last
+/// two swapped), or for a piece of a clipped triangle, found again by clipping the original
+/// (see [`RasterTriangle::bary`]). The mesh's vertex indices are kept, so the shading set-up
+/// reads the vertices' attributes without first reading the index buffer (a dependent load
+/// per triangle: 1–2 % of a big mesh's frame). Nothing is owned, so a frame's triangles are
+/// plain data: emptying their chunks for the next frame costs nothing per triangle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RasterTriangle {
     /// Vertex positions, fixed point (1/256 px), y down; ordered for positive area.
@@ -39,14 +41,13 @@ pub struct RasterTriangle {
     pub z: [f32; 3],
     /// 1 / w_clip of each vertex (perspective correction).
     pub inv_w: [f32; 3],
-    /// Draw index.
-    pub draw: u32,
-    /// The triangle's number within the draw, with [`BACK_FACING`] and [`SWAPPED`] in the top
-    /// bits.
-    triangle_and_flags: u32,
-    /// 0 for a triangle that was not clipped; for a piece of a clipped one, its place `i` in
-    /// the fan of the clipped polygon (corners 0, i and i + 1 of the polygon).
-    piece: u8,
+    /// The original triangle's vertices (indices into its mesh), in the mesh's order.
+    pub vertices: [u32; 3],
+    /// The draw index, with the piece (bits [`PIECE_SHIFT`]…) and [`SWAPPED`] and
+    /// [`BACK_FACING`] in the top bits. The piece is 0 for a triangle that was not clipped;
+    /// for a piece of a clipped one, its place `i` in the fan of the clipped polygon (corners
+    /// 0, i and i + 1 of the polygon).
+    draw_and_flags: u32,
 }
 
 /// The original triangle was back-facing (counts after a mirror flip).
@@ -54,30 +55,44 @@ const BACK_FACING: u32 = 1 << 31;
 /// The second and third corners swapped (for positive area): of the original triangle, or of
 /// the clipped polygon's fan piece.
 const SWAPPED: u32 = 1 << 30;
-const TRIANGLE_MASK: u32 = SWAPPED - 1;
-/// The largest triangle number a raster triangle can carry.
-pub const MAX_TRIANGLE_NUMBER: u32 = TRIANGLE_MASK;
+/// Where the piece starts in `draw_and_flags`: three bits, for the fan pieces 1 to 7 of a
+/// clipped polygon of up to 9 corners.
+const PIECE_SHIFT: u32 = 27;
+const DRAW_MASK: u32 = (1 << PIECE_SHIFT) - 1;
+const _: () = assert!(MAX_CLIPPED_CORNERS - 2 < 1 << 3 && SWAPPED >> PIECE_SHIFT == 1 << 3);
+/// The most draws a frame can hold: a raster triangle keeps its draw's index in 27 bits.
+pub const MAX_DRAWS: usize = DRAW_MASK as usize + 1;
 
 const _: () = assert!(std::mem::size_of::<RasterTriangle>() <= 64);
 
 impl RasterTriangle {
-    /// The triangle's number within its draw.
+    /// The index of the draw the triangle belongs to.
     #[inline]
-    pub fn triangle(&self) -> u32 {
-        self.triangle_and_flags & TRIANGLE_MASK
+    pub fn draw(&self) -> u32 {
+        self.draw_and_flags & DRAW_MASK
     }
 
     /// The original triangle was back-facing (counts after a mirror flip).
     #[inline]
     pub fn back_facing(&self) -> bool {
-        self.triangle_and_flags & BACK_FACING != 0
+        self.draw_and_flags & BACK_FACING != 0
+    }
+
+    #[inline]
+    fn piece(&self) -> u32 {
+        (self.draw_and_flags >> PIECE_SHIFT) & 7
+    }
+
+    #[inline]
+    fn swapped(&self) -> bool {
+        self.draw_and_flags & SWAPPED != 0
     }
 
     /// A front-facing, unclipped triangle of draw 0 at these subpixel corners (for tests that
     /// need exact coordinates).
     #[cfg(test)]
     pub fn at_corners(x: [i32; 3], y: [i32; 3]) -> RasterTriangle {
-        RasterTriangle { x, y, z: [0.0; 3], inv_w: [1.0; 3], draw: 0, triangle_and_flags: 0, piece: 0 }
+        RasterTriangle { x, y, z: [0.0; 3], inv_w: [1.0; 3], vertices: [0, 1, 2], draw_and_flags: 0 }
     }
 
     /// Twice the signed area in fixed-point units squared; always > 0.
@@ -102,11 +117,11 @@ impl RasterTriangle {
     /// triangle own memory).
     #[inline]
     pub fn bary(&self, original: impl FnOnce() -> [Vec4; 3]) -> [Vec3; 3] {
-        let [a, b, c] = match self.piece {
+        let [a, b, c] = match self.piece() {
             0 => [Vec3::X, Vec3::Y, Vec3::Z],
             piece => fan_piece_bary(original(), piece as usize),
         };
-        if self.triangle_and_flags & SWAPPED != 0 {
+        if self.swapped() {
             [a, c, b]
         } else {
             [a, b, c]
@@ -118,8 +133,7 @@ impl RasterTriangle {
     /// swapped); `None` for a piece of a clipped triangle.
     #[inline]
     pub fn original_corners(&self) -> Option<[usize; 3]> {
-        let swapped = self.triangle_and_flags & SWAPPED != 0;
-        (self.piece == 0).then_some(if swapped { [0, 2, 1] } else { [0, 1, 2] })
+        (self.piece() == 0).then_some(if self.swapped() { [0, 2, 1] } else { [0, 1, 2] })
     }
 
     /// Edge function `k` (the edge opposite vertex `k`) at a fixed-point point.
@@ -171,7 +185,7 @@ pub struct DrawSetup<'a> {
     pub cull: Cull,
     /// Flips which winding counts as front (a world matrix with negative determinant).
     pub mirrored: bool,
-    /// The draw's index, kept in each raster triangle.
+    /// The draw's index, kept in each raster triangle (below [`MAX_DRAWS`]).
     pub draw: u32,
 }
 
@@ -280,14 +294,14 @@ fn truncate_to_i32(t: f64) -> i32 {
     (k + ROUND_MAGIC).to_bits() as u32 as i32
 }
 
-/// Sets up triangle number `triangle` of draw `d`, given in clip space, appending 0 or more
-/// raster triangles to `out`.
-pub fn setup_triangle(clip: [Vec4; 3], d: &DrawSetup, triangle: u32, out: &mut Vec<RasterTriangle>) {
+/// Sets up the triangle of mesh vertices `vertices` of draw `d`, given in clip space,
+/// appending 0 or more raster triangles to `out`.
+pub fn setup_triangle(clip: [Vec4; 3], d: &DrawSetup, vertices: [u32; 3], out: &mut Vec<RasterTriangle>) {
     let (poly, len) = match clip_triangle(clip) {
         Clipped::Rejected => return,
         Clipped::Inside => {
             let v = clip.map(|c| project_vertex(c, d.viewport));
-            return setup_projected([&v[0], &v[1], &v[2]], d, triangle, out);
+            return setup_projected([&v[0], &v[1], &v[2]], d, vertices, out);
         }
         Clipped::Polygon(p) => (p.vertices, p.len),
     };
@@ -295,13 +309,13 @@ pub fn setup_triangle(clip: [Vec4; 3], d: &DrawSetup, triangle: u32, out: &mut V
     for i in 1..len {
         sv[i] = d.viewport.project(&poly[i]);
     }
-    setup_polygon(&sv[..len], d, triangle, out);
+    setup_polygon(&sv[..len], d, vertices, out);
 }
 
 /// [`setup_triangle`] for a triangle whose three vertices are all inside the clip volume
 /// (`v[k].inside()`), from their [`project_vertex`] results: the same raster triangle.
 #[inline(always)]
-pub fn setup_projected(v: [&ProjectedVertex; 3], d: &DrawSetup, triangle: u32, out: &mut Vec<RasterTriangle>) {
+pub fn setup_projected(v: [&ProjectedVertex; 3], d: &DrawSetup, vertices: [u32; 3], out: &mut Vec<RasterTriangle>) {
     debug_assert!(v.iter().all(|p| p.inside()));
     // The one-piece case of `setup_polygon`, written out: this is the path of nearly every
     // triangle of a big mesh, half of which culling drops right after the area.
@@ -318,7 +332,7 @@ pub fn setup_projected(v: [&ProjectedVertex; 3], d: &DrawSetup, triangle: u32, o
     let v = if swapped { [v[0], v[2], v[1]] } else { v };
     let corners =
         Corners { x: v.map(|p| p.x), y: v.map(|p| p.y), z: v.map(|p| p.z), inv_w: v.map(|p| p.inv_w), piece: 0 };
-    push_covering(corners, d, back_facing, swapped, triangle, out);
+    push_covering(corners, d, back_facing, swapped, vertices, out);
 }
 
 impl Cull {
@@ -351,7 +365,7 @@ fn push_covering(
     d: &DrawSetup,
     back_facing: bool,
     swapped: bool,
-    triangle: u32,
+    vertices: [u32; 3],
     out: &mut Vec<RasterTriangle>,
 ) {
     let Some(bounds) = centres_in_image(c.x, c.y, d.viewport) else { return };
@@ -366,22 +380,21 @@ fn push_covering(
     } else if count <= SMALL_BOX_CENTRES && !covers_a_centre(c.x, c.y, bounds) {
         return;
     }
-    debug_assert!(triangle <= TRIANGLE_MASK);
+    debug_assert!((d.draw as usize) < MAX_DRAWS);
     let flags = if back_facing { BACK_FACING } else { 0 } | if swapped { SWAPPED } else { 0 };
     out.push(RasterTriangle {
         x: c.x,
         y: c.y,
         z: c.z,
         inv_w: c.inv_w,
-        draw: d.draw,
-        triangle_and_flags: triangle | flags,
-        piece: c.piece,
+        vertices,
+        draw_and_flags: d.draw | (c.piece as u32) << PIECE_SHIFT | flags,
     });
 }
 
 /// Facing, culling and the fan of raster triangles of a projected convex polygon made by
 /// clipping.
-fn setup_polygon(sv: &[ScreenVertex], d: &DrawSetup, triangle: u32, out: &mut Vec<RasterTriangle>) {
+fn setup_polygon(sv: &[ScreenVertex], d: &DrawSetup, vertices: [u32; 3], out: &mut Vec<RasterTriangle>) {
     let len = sv.len();
     // Signed area of the whole polygon decides the facing; fan pieces that disagree after
     // snapping are slivers and are dropped.
@@ -413,7 +426,7 @@ fn setup_polygon(sv: &[ScreenVertex], d: &DrawSetup, triangle: u32, out: &mut Ve
             inv_w: [a.inv_w, b.inv_w, c.inv_w],
             piece: i as u8,
         };
-        push_covering(corners, d, back_facing, swapped, triangle, out);
+        push_covering(corners, d, back_facing, swapped, vertices, out);
     }
 }
 
@@ -573,25 +586,27 @@ mod tests {
         let ccw = [ndc(-0.5, -0.5), ndc(0.5, -0.5), ndc(0.0, 0.5)];
         let mut out = Vec::new();
         let d = |cull, mirrored| DrawSetup { viewport: &vp, cull, mirrored, draw: 0 };
-        setup_triangle(ccw, &d(Cull::Back, false), 0, &mut out);
+        setup_triangle(ccw, &d(Cull::Back, false), [0, 1, 2], &mut out);
         assert_eq!(out.len(), 1);
         assert!(!out[0].back_facing());
         assert!(out[0].area() > 0);
         out.clear();
-        setup_triangle(ccw, &d(Cull::Front, false), 0, &mut out);
+        setup_triangle(ccw, &d(Cull::Front, false), [0, 1, 2], &mut out);
         assert!(out.is_empty());
-        setup_triangle(ccw, &d(Cull::Front, true), 0, &mut out);
+        setup_triangle(ccw, &d(Cull::Front, true), [0, 1, 2], &mut out);
         assert_eq!(out.len(), 1, "a mirrored draw flips the winding");
     }
 
     /// Each raster triangle's barycentric coordinates place its corners in the original
     /// triangle: interpolating the original's clip-space corners with them and projecting gives
     /// the corners set-up stored, for pieces of clipped triangles (either winding, so swapped
-    /// fan pieces too) and for whole ones.
+    /// fan pieces too) and for whole ones. Every piece keeps the original's vertices and draw
+    /// (the largest draw index, whose bits sit next to the piece's).
     #[test]
     fn barycentrics_locate_each_corner_in_the_original_triangle() {
         let vp = Viewport { width: 64, height: 48 };
-        let d = DrawSetup { viewport: &vp, cull: Cull::None, mirrored: false, draw: 0 };
+        let draw = (MAX_DRAWS - 1) as u32;
+        let d = DrawSetup { viewport: &vp, cull: Cull::None, mirrored: false, draw };
         let mut rng = crate::test_rng::Rng(0xC11B);
         let (mut pieces, mut swapped_pieces, mut whole) = (0, 0, 0);
         for n in 0..400 {
@@ -605,25 +620,27 @@ mod tests {
             };
             let clip = [v(), v(), v()];
             let mut out = Vec::new();
-            setup_triangle(clip, &d, n, &mut out);
+            let vertices = [3 * n, 3 * n + 1, 3 * n + 2];
+            setup_triangle(clip, &d, vertices, &mut out);
             for t in &out {
+                assert_eq!((t.vertices, t.draw()), (vertices, draw), "triangle {n}");
                 let bary = t.bary(|| clip);
                 for (k, b) in bary.iter().enumerate() {
                     let p = clip[0] * b.x + clip[1] * b.y + clip[2] * b.z;
                     let (x, y, _, _) = vp.project_point(p.to_array());
                     let near = |a: i32, b: i32| (a - b).abs() <= 2;
-                    assert!(near(x, t.x[k]) && near(y, t.y[k]), "corner {k} of piece {} of triangle {n}", t.piece);
+                    assert!(near(x, t.x[k]) && near(y, t.y[k]), "corner {k} of piece {} of triangle {n}", t.piece());
                 }
                 // A whole triangle's corners are vertices of the original: which ones, both
                 // ways.
                 match t.original_corners() {
                     Some(corners) => {
-                        assert_eq!(t.piece, 0);
+                        assert_eq!(t.piece(), 0);
                         assert_eq!(corners.map(|k| Vec3::AXES[k]), bary, "triangle {n}");
                     }
-                    None => assert_ne!(t.piece, 0),
+                    None => assert_ne!(t.piece(), 0),
                 }
-                match (t.piece, t.triangle_and_flags & SWAPPED != 0) {
+                match (t.piece(), t.swapped()) {
                     (0, _) => whole += 1,
                     (_, false) => pieces += 1,
                     (_, true) => swapped_pieces += 1,
@@ -641,12 +658,12 @@ mod tests {
         let mut out = Vec::new();
         // Its box holds the centre (1.5, 1.5), but the triangle passes beside it.
         let d = DrawSetup { viewport: &vp, cull: Cull::None, mirrored: false, draw: 0 };
-        setup_triangle([px(1.2, 1.2), px(1.9, 1.2), px(1.9, 1.6)], &d, 0, &mut out);
+        setup_triangle([px(1.2, 1.2), px(1.9, 1.2), px(1.9, 1.6)], &d, [0, 1, 2], &mut out);
         assert!(out.is_empty());
         // Moved so that it holds the centre: kept.
-        setup_triangle([px(1.2, 1.2), px(2.0, 1.2), px(1.2, 2.0)], &d, 1, &mut out);
+        setup_triangle([px(1.2, 1.2), px(2.0, 1.2), px(1.2, 2.0)], &d, [3, 4, 5], &mut out);
         assert_eq!(out.len(), 1);
-        assert_eq!(out[0].triangle(), 1);
+        assert_eq!(out[0].vertices, [3, 4, 5]);
         assert_eq!(out[0].bounds(), [1, 1, 1, 1]);
     }
 

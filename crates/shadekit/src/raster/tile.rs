@@ -524,9 +524,9 @@ mod tests {
         let d = DrawSetup { viewport: &vp, cull: Cull::None, mirrored: false, draw: 0 };
         let mut rng = Rng(0xB16);
         let mut triangles = Vec::new();
-        for n in 0..300 {
+        for _ in 0..300 {
             let mut v = || Vec4::new(rng.range(-7.99, 7.99), rng.range(-7.99, 7.99), rng.range(-1.0, 1.0), 1.0);
-            setup_triangle([v(), v(), v()], &d, n as u32, &mut triangles);
+            setup_triangle([v(), v(), v()], &d, [0, 1, 2], &mut triangles);
         }
         let list: Vec<u32> = (0..triangles.len() as u32).collect();
         let mut vis = TileVisibility::default();
@@ -659,12 +659,12 @@ mod tests {
         let d = DrawSetup { viewport: &vp, cull: Cull::None, mirrored: false, draw: 0 };
         let mut rng = Rng(0x5B0C);
         let mut triangles = Vec::new();
-        for n in 0..10_000 {
+        for _ in 0..10_000 {
             // Up to 8 pixels across and 5 down (a pixel is 2/96 by 2/64 in NDC), overlapping.
             let (cx, cy) = (rng.range(-1.05, 1.05), rng.range(-1.05, 1.05));
             let (sx, sy) = (rng.range(0.5, 8.0) / 48.0, rng.range(0.5, 5.0) / 32.0);
             let mut v = || Vec4::new(cx + rng.range(0.0, sx), cy + rng.range(0.0, sy), rng.range(-1.0, 1.0), 1.0);
-            setup_triangle([v(), v(), v()], &d, n, &mut triangles);
+            setup_triangle([v(), v(), v()], &d, [0, 1, 2], &mut triangles);
         }
         let mut vis = TileVisibility::default();
         let (mut one_chunk, mut one_pixel) = (0, 0);
@@ -695,7 +695,7 @@ mod tests {
             let (cx, cy) = (rng.range(-1.2, 1.2), rng.range(-1.2, 1.2));
             let mut v =
                 || Vec4::new(cx + rng.range(-size, size), cy + rng.range(-size, size), rng.range(-1.0, 1.0), 1.0);
-            setup_triangle([v(), v(), v()], &d, n as u32, &mut triangles);
+            setup_triangle([v(), v(), v()], &d, [0, 1, 2], &mut triangles);
         }
         let mut vis = TileVisibility::default();
         let mut covered = 0;

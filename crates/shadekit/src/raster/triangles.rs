@@ -115,7 +115,7 @@ mod tests {
         let v = |x: f32, y: f32| Vec4::new(x, y, 0.0, 1.0);
         let viewport = Viewport { width: 8, height: 8 };
         let d = DrawSetup { viewport: &viewport, cull: Cull::None, mirrored: false, draw: 0 };
-        setup_triangle([v(-0.5, -0.5), v(0.5, -0.5), v(0.0, 0.5)], &d, n, &mut out);
+        setup_triangle([v(-0.5, -0.5), v(0.5, -0.5), v(0.0, 0.5)], &d, [n, n, n], &mut out);
         out[0]
     }
 
@@ -125,11 +125,11 @@ mod tests {
         let list = Chunked::new(chunks);
         assert_eq!(list.len(), 3);
         let mut seen = Vec::new();
-        list.for_each(|id, t| seen.push((id, t.triangle())));
+        list.for_each(|id, t| seen.push((id, t.vertices[0])));
         assert_eq!(seen.iter().map(|s| s.1).collect::<Vec<_>>(), [0, 1, 2]);
         assert!(seen.windows(2).all(|w| w[0].0 < w[1].0));
         for (id, n) in seen {
-            assert_eq!(list.get(id).triangle(), n);
+            assert_eq!(list.get(id).vertices[0], n);
         }
     }
 }

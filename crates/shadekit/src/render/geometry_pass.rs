@@ -304,13 +304,13 @@ impl Prepared<'_> {
         let indices = &draw.mesh.indices[draw.first_index + range.start * 3..draw.first_index + range.end * 3];
         // A triangle that crosses the clip volume (rare): clip-space positions recomputed for
         // clipping (as the shading set-up recomputes them for a clipped piece's barycentrics).
-        let clip = |idx: [u32; 3], triangle: u32, tris: &mut Vec<RasterTriangle>| {
+        let clip = |idx: [u32; 3], tris: &mut Vec<RasterTriangle>| {
             let transform = self.vertex_transform(draw);
             let clip = idx.map(|i| transform.clip_position(draw.mesh.positions[i as usize]));
-            setup_triangle(clip, &setup, triangle, tris);
+            setup_triangle(clip, &setup, idx, tris);
         };
         let marks = draw.mode == Mode::Gouraud;
-        set_up_triangles(indices, range.start as u32, verts, &setup, marks, &clip, tris);
+        set_up_triangles(indices, verts, &setup, marks, &clip, tris);
     }
 
     /// The frame's geometry work. `recycled`: an earlier frame's buffers, whose allocations
@@ -359,32 +359,31 @@ impl Prepared<'_> {
     }
 }
 
-/// Sets up triangle number `triangle`, of vertices `idx`, which crosses the clip volume.
-type ClipSetUp<'a> = dyn Fn([u32; 3], u32, &mut Vec<RasterTriangle>) + 'a;
+/// Sets up the triangle of vertices `idx`, which crosses the clip volume.
+type ClipSetUp<'a> = dyn Fn([u32; 3], &mut Vec<RasterTriangle>) + 'a;
 
 simd_dispatch! {
-    /// Sets up the triangles of `indices` (numbered from `first`) into `tris`; `clip` sets up
+    /// Sets up the triangles of `indices` into `tris`; `clip` sets up
     /// one that crosses the clip volume. `marks`: a Gouraud draw, whose kept triangles mark the
     /// vertices whose lighting their pixels will read. Compiled per instruction set with the
     /// set-up of a triangle inside the volume and its small-box test inline (from a loop built
     /// for the baseline they were two calls per triangle: 2–5 % of a big mesh's frame).
     fn set_up_triangles(
         indices: &[u32],
-        first: u32,
         verts: &DrawVertices,
         setup: &DrawSetup,
         marks: bool,
         clip: &ClipSetUp,
         tris: &mut Vec<RasterTriangle>,
     ) {
-        for (triangle, idx) in (first..).zip(indices.chunks_exact(3)) {
+        for idx in indices.chunks_exact(3) {
             let idx = [idx[0], idx[1], idx[2]];
             let screen = idx.map(|i| &verts.out.screen[i as usize]);
             let kept = tris.len();
             if screen.iter().all(|v| v.inside()) {
-                setup_projected(screen, setup, triangle, tris);
+                setup_projected(screen, setup, idx, tris);
             } else {
-                clip(idx, triangle, tris);
+                clip(idx, tris);
             }
             if marks && tris.len() > kept {
                 // Its pixels will read these vertices' lighting, of the side it shows (every

@@ -248,9 +248,8 @@ impl Prepared<'_> {
     /// What the set-ups of visible triangle `id` start from.
     fn set_up<'a>(&'a self, pass: &'a GeometryPass, id: u32) -> SetUp<'a> {
         let t = pass.triangles.get(id);
-        let draw = &self.draws[t.draw as usize];
-        let first = draw.first_index + t.triangle() as usize * 3;
-        let idx = [draw.mesh.indices[first], draw.mesh.indices[first + 1], draw.mesh.indices[first + 2]];
+        let draw = &self.draws[t.draw() as usize];
+        let idx = t.vertices;
         let bounds = t.bounds();
         let origin = (bounds[0], bounds[1]);
         let weights = weight_planes(t, origin);
@@ -261,7 +260,7 @@ impl Prepared<'_> {
             let m = self.vertex_transform(draw);
             idx.map(|i| m.clip_position(draw.mesh.positions[i as usize]))
         });
-        SetUp { t, draw, verts: &pass.vertices[t.draw as usize], idx, bary, origin, weights, divisor }
+        SetUp { t, draw, verts: &pass.vertices[t.draw() as usize], idx, bary, origin, weights, divisor }
     }
 
     /// Sets up the shading of visible triangle `id`, one that is not batched
@@ -361,7 +360,7 @@ impl Prepared<'_> {
     /// Gouraud: set up by [`Self::batched_triangle`]) rather than being finished where they are
     /// found ([`Self::triangle_shader`]), known without setting its shading up.
     pub fn is_batched(&self, pass: &GeometryPass, id: u32) -> bool {
-        self.mode_batched(self.draws[pass.triangles.get(id).draw as usize].mode)
+        self.mode_batched(self.draws[pass.triangles.get(id).draw() as usize].mode)
     }
 
     /// Whether the pixels of a draw in `mode` go through a [`LitBatch`].

@@ -9,7 +9,7 @@ use super::auto_camera::auto_camera;
 use super::RenderError;
 use crate::geometry::Mesh;
 use crate::image::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
-use crate::raster::setup::Cull;
+use crate::raster::setup::{Cull, MAX_DRAWS};
 use crate::raster::triangles::MAX_CHUNKS;
 use crate::scene::{DrawOrder, LightingModel, MaterialKind, Scene, Shading, Side, ToneMapping};
 use crate::shading::{tonemap, LightSet, SurfaceMaterial};
@@ -70,7 +70,6 @@ pub struct Prepared<'s> {
 /// within it; see `raster::triangles`). Ten times the loaders' default limit.
 pub const MAX_DRAWN_TRIANGLES: usize = 500_000_000;
 const _: () = assert!(MAX_DRAWN_TRIANGLES.div_ceil(super::geometry_pass::SETUP_CHUNK) < MAX_CHUNKS);
-const _: () = assert!(MAX_DRAWN_TRIANGLES <= crate::raster::setup::MAX_TRIANGLE_NUMBER as usize);
 
 pub fn prepare<'s>(scene: &'s Scene, size: [u32; 2]) -> Result<Prepared<'s>, RenderError> {
     let [width, height] = size;
@@ -183,12 +182,7 @@ pub fn prepare<'s>(scene: &'s Scene, size: [u32; 2]) -> Result<Prepared<'s>, Ren
     if let Some(problem) = problem {
         return Err(RenderError::Unsupported(problem));
     }
-    let triangles: usize = draws.iter().map(|d| d.index_count / 3).sum();
-    if triangles > MAX_DRAWN_TRIANGLES {
-        return Err(RenderError::Unsupported(format!(
-            "{triangles} triangles to draw: more than the {MAX_DRAWN_TRIANGLES} a frame can hold"
-        )));
-    }
+    check_frame_counts(draws.len(), draws.iter().map(|d| d.index_count / 3).sum())?;
     Ok(Prepared {
         width,
         height,
@@ -206,6 +200,22 @@ pub fn prepare<'s>(scene: &'s Scene, size: [u32; 2]) -> Result<Prepared<'s>, Ren
     })
 }
 
+/// Refuses a frame of more draws (meshes, or each material group of one) or triangles than its
+/// raster triangles can address.
+fn check_frame_counts(draws: usize, triangles: usize) -> Result<(), RenderError> {
+    if triangles > MAX_DRAWN_TRIANGLES {
+        return Err(RenderError::Unsupported(format!(
+            "{triangles} triangles to draw: more than the {MAX_DRAWN_TRIANGLES} a frame can hold"
+        )));
+    }
+    if draws > MAX_DRAWS {
+        return Err(RenderError::Unsupported(format!(
+            "{draws} meshes and material groups to draw: more than the {MAX_DRAWS} a frame can hold"
+        )));
+    }
+    Ok(())
+}
+
 /// three.js `computeBoundingSphere`'s centre: the centre of the bounding box, in f64.
 fn bounding_center(mesh: &Mesh) -> DVec3 {
     let mut min = DVec3::splat(f64::INFINITY);
@@ -218,5 +228,19 @@ fn bounding_center(mesh: &Mesh) -> DVec3 {
         DVec3::ZERO
     } else {
         (min + max) * 0.5
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_frame_of_more_draws_or_triangles_than_it_can_address_is_refused() {
+        assert!(check_frame_counts(MAX_DRAWS, MAX_DRAWN_TRIANGLES).is_ok());
+        let too_many_draws = check_frame_counts(MAX_DRAWS + 1, MAX_DRAWN_TRIANGLES).unwrap_err().to_string();
+        assert!(too_many_draws.contains("134217729 meshes and material groups"), "{too_many_draws}");
+        let too_many_triangles = check_frame_counts(1, MAX_DRAWN_TRIANGLES + 1).unwrap_err().to_string();
+        assert!(too_many_triangles.contains("500000001 triangles"), "{too_many_triangles}");
     }
 }
