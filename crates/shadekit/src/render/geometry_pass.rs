@@ -12,7 +12,7 @@ use crate::raster::setup::{setup_projected, setup_triangle, DrawSetup, RasterTri
 use crate::raster::triangles::{Chunked, MAX_CHUNK_LEN};
 use crate::raster::vertex::{refill, transform, VertexOutput, VertexTransform};
 use crate::scene::{LightingModel, Side};
-use crate::shading::lanes::{shade_lanes, simd_dispatch, Lanes, BATCH};
+use crate::shading::lanes::{shade_lanes, simd_dispatch, Lanes, Soa3, BATCH};
 use crate::shading::{shade, Components, SurfacePoint};
 use glam::Vec3;
 use rayon::prelude::*;
@@ -50,7 +50,8 @@ simd_dispatch! {
     /// The view-space positions, normals (times `sign`) and view vectors of mesh vertices
     /// `vertices` into lanes 0.. of `lanes`, recomputed as the vertex stage computes them (the
     /// same operations, so the same bits): a loop over lanes, so that their square roots and
-    /// divisions run side by side in vector lanes.
+    /// divisions run side by side in vector lanes (the gathering is done first, apart, for
+    /// that: 2 % of a sphere-1m-gouraud frame).
     fn surface_points(
         m: &VertexTransform,
         positions: &[Vec3],
@@ -60,10 +61,19 @@ simd_dispatch! {
         orthographic: bool,
         lanes: &mut Lanes<BATCH>,
     ) {
+        // The vertices' object-space values gathered into lanes first: computed straight
+        // from the mesh, whose vertices these index in any order, the loop stayed scalar.
+        let n = vertices.len();
+        assert!(n <= BATCH, "a batch of vertices");
+        let (mut object_positions, mut object_normals) = (Soa3::<BATCH>::ZERO, Soa3::<BATCH>::ZERO);
         for (k, &i) in vertices.iter().enumerate() {
-            let position = m.view_position(positions[i]);
+            object_positions.set(k, positions[i]);
+            object_normals.set(k, normals[i]);
+        }
+        for k in 0..n {
+            let position = m.view_position(object_positions.get(k));
             lanes.position.set(k, position);
-            lanes.normal.set(k, m.view_normal(normals[i]) * sign);
+            lanes.normal.set(k, m.view_normal(object_normals.get(k)) * sign);
             lanes.view.set(k, view_vector(orthographic, position));
         }
     }
