@@ -500,6 +500,31 @@ const DEFER_BELOW: usize = VECTOR_LANES;
 const VECTOR_LANES: usize = 8;
 const _: () = assert!(BATCH.is_multiple_of(VECTOR_LANES) && BATCH / VECTOR_LANES <= 32);
 
+/// Lanes of an AVX-512 vector of f32: the width a triangle's lanes are interpolated in when
+/// they fill one (two AVX2 vectors, four SSE ones, elsewhere). In whole chunks of
+/// [`VECTOR_LANES`] instead, the AVX-512 copies ran on half-width vectors: 1–3 % of a bunny
+/// frame.
+const WIDE_LANES: usize = 16;
+
+/// Runs `$body` for each lane `$k` of `$start .. $start + $n` (at least `$w` of them) in whole
+/// chunks of `$w`, the last one ending with the lanes (overlapping the one before: its lanes
+/// are computed twice, to the same values), so that no lane goes to a scalar loop. A macro,
+/// not a function taking a closure: `simd_dispatch`'s copies call a closure compiled for the
+/// baseline, lane by lane, instead of inlining it.
+macro_rules! in_whole_chunks {
+    ($w:expr, $start:expr, $n:expr, |$k:ident| $body:expr) => {{
+        let (start, n): (usize, usize) = ($start, $n);
+        debug_assert!(n >= $w);
+        for i in 0..n.div_ceil($w) {
+            let first = start + (i * $w).min(n - $w);
+            assert!(first + $w <= BATCH);
+            for $k in first..first + $w {
+                $body;
+            }
+        }
+    }};
+}
+
 /// What [`finish_lit`] still does to a lane of a lit batch.
 #[repr(u8)]
 #[derive(Clone, Copy)]
@@ -612,16 +637,13 @@ fn interpolate<const CASE: u8, const DEFER: bool>(
         }
         return;
     }
+    // Whole vectors, so no lane goes to a scalar loop.
+    if n >= WIDE_LANES {
+        in_whole_chunks!(WIDE_LANES, start, n, |k| interpolate_lane::<CASE>(run, at, k, b));
+        return;
+    }
     if n >= VECTOR_LANES {
-        // Whole vectors, the last one ending with the lanes (overlapping the one before: its
-        // lanes are computed twice, to the same values), so no lane goes to a scalar loop.
-        for i in 0..n.div_ceil(VECTOR_LANES) {
-            let first = start + (i * VECTOR_LANES).min(n - VECTOR_LANES);
-            assert!(first + VECTOR_LANES <= BATCH);
-            for k in first..first + VECTOR_LANES {
-                interpolate_lane::<CASE>(run, at, k, b);
-            }
-        }
+        in_whole_chunks!(VECTOR_LANES, start, n, |k| interpolate_lane::<CASE>(run, at, k, b));
         return;
     }
     // A few lanes of the general case. Over lane numbers bounded by BATCH in the loop
@@ -723,15 +745,13 @@ fn sum_gouraud_lanes<const EMITTED: bool>(
 ) {
     let (start, n) = (lanes.start, lanes.len());
     assert!(start + n <= BATCH, "lanes within the batch");
+    // Whole vectors, as in `interpolate`.
+    if n >= WIDE_LANES {
+        in_whole_chunks!(WIDE_LANES, start, n, |k| sum_gouraud_lane::<EMITTED>(run, &te, at, k, sum));
+        return;
+    }
     if n >= VECTOR_LANES {
-        // Whole vectors, as in `interpolate`.
-        for i in 0..n.div_ceil(VECTOR_LANES) {
-            let first = start + (i * VECTOR_LANES).min(n - VECTOR_LANES);
-            assert!(first + VECTOR_LANES <= BATCH);
-            for k in first..first + VECTOR_LANES {
-                sum_gouraud_lane::<EMITTED>(run, &te, at, k, sum);
-            }
-        }
+        in_whole_chunks!(VECTOR_LANES, start, n, |k| sum_gouraud_lane::<EMITTED>(run, &te, at, k, sum));
         return;
     }
     // Fewer lanes than a vector: each lane's three components side by side in one instead.
