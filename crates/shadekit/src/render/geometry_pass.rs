@@ -50,8 +50,10 @@ simd_dispatch! {
     /// The view-space positions, normals (times `sign`) and view vectors of mesh vertices
     /// `vertices` into lanes 0.. of `lanes`, recomputed as the vertex stage computes them (the
     /// same operations, so the same bits): a loop over lanes, so that their square roots and
-    /// divisions run side by side in vector lanes (the gathering is done first, apart, for
-    /// that: 2 % of a sphere-1m-gouraud frame).
+    /// divisions run side by side in vector lanes. The vertices' object-space values are
+    /// gathered into lanes first, in a loop of their own: read from the mesh in the loop that
+    /// computes, in the order the batch indexes them, they kept it scalar (2 % of a
+    /// sphere-1m-gouraud frame).
     fn surface_points(
         m: &VertexTransform,
         positions: &[Vec3],
@@ -61,8 +63,6 @@ simd_dispatch! {
         orthographic: bool,
         lanes: &mut Lanes<BATCH>,
     ) {
-        // The vertices' object-space values gathered into lanes first: computed straight
-        // from the mesh, whose vertices these index in any order, the loop stayed scalar.
         let n = vertices.len();
         assert!(n <= BATCH, "a batch of vertices");
         let (mut object_positions, mut object_normals) = (Soa3::<BATCH>::ZERO, Soa3::<BATCH>::ZERO);
@@ -316,8 +316,8 @@ impl Prepared<'_> {
         // clipping (as the shading set-up recomputes them for a clipped piece's barycentrics).
         let clip = |idx: [u32; 3], tris: &mut Vec<RasterTriangle>| {
             let transform = self.vertex_transform(draw);
-            let clip = idx.map(|i| transform.clip_position(draw.mesh.positions[i as usize]));
-            setup_triangle(clip, &setup, idx, tris);
+            let positions = idx.map(|i| transform.clip_position(draw.mesh.positions[i as usize]));
+            setup_triangle(positions, &setup, idx, tris);
         };
         let marks = draw.mode == Mode::Gouraud;
         set_up_triangles(indices, verts, &setup, marks, &clip, tris);
@@ -373,11 +373,11 @@ impl Prepared<'_> {
 type ClipSetUp<'a> = dyn Fn([u32; 3], &mut Vec<RasterTriangle>) + 'a;
 
 simd_dispatch! {
-    /// Sets up the triangles of `indices` into `tris`; `clip` sets up
-    /// one that crosses the clip volume. `marks`: a Gouraud draw, whose kept triangles mark the
-    /// vertices whose lighting their pixels will read. Compiled per instruction set with the
-    /// set-up of a triangle inside the volume and its small-box test inline (from a loop built
-    /// for the baseline they were two calls per triangle: 2–5 % of a big mesh's frame).
+    /// Sets up the triangles of `indices` into `tris`; `clip` sets up one that crosses the clip
+    /// volume. `marks`: a Gouraud draw, whose kept triangles mark the vertices whose lighting
+    /// their pixels will read. Compiled per instruction set with the set-up of a triangle
+    /// inside the volume and its small-box test inline (from a loop built for the baseline
+    /// they were two calls per triangle: 2–5 % of a big mesh's frame).
     fn set_up_triangles(
         indices: &[u32],
         verts: &DrawVertices,
