@@ -35,12 +35,24 @@ pub fn srgb_to_linear_rgb(c: Rgb) -> Rgb {
 
 /// The 8-bit quantisation used everywhere: clip to [0, 1], then `floor(255·c + 0.5)`.
 /// A non-finite value quantises to 0 (the renderer counts such pixels separately).
+///
+/// Branch-free and without a float-to-int cast, so that a loop over lanes (the textbook
+/// model's encode) runs in vectors: Rust's saturating `as u8` was compiled lane by lane there.
+/// `t = 255·c + 0.5` lies in [0.5, 255.5]; adding and subtracting 1.5·2²³ rounds it to the
+/// nearest integer, one step down where that went past `t` makes it the floor, and the
+/// integer is then the low byte of `floor + 1.5·2²³`'s bit pattern (all exact in that range).
+#[inline(always)]
 pub fn quantize_u8(c: f32) -> u8 {
-    if !c.is_finite() {
-        return 0;
+    const ROUND_MAGIC: f32 = 12_582_912.0;
+    let t = c.clamp(0.0, 1.0) * 255.0 + 0.5;
+    let nearest = (t + ROUND_MAGIC) - ROUND_MAGIC;
+    let floor = if nearest > t { nearest - 1.0 } else { nearest };
+    let byte = (floor + ROUND_MAGIC).to_bits() as u8;
+    if c.is_finite() {
+        byte
+    } else {
+        0
     }
-    // The value is ≥ 0.5 here, so truncating toward zero is floor (and avoids a libm call).
-    (c.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
 }
 
 /// The 8-bit result of the sRGB encode, `quantize_u8(linear_to_srgb(c))`, without a `powf` per
@@ -225,6 +237,26 @@ mod tests {
         assert_eq!(quantize_u8(1.5), 255);
         assert_eq!(quantize_u8(-0.2), 0);
         assert_eq!(quantize_u8(f32::NAN), 0);
+        assert_eq!(quantize_u8(f32::INFINITY), 0);
+    }
+
+    /// The branch-free quantisation is `floor(255·c + 0.5)` of the clipped value, as the cast
+    /// gives it: on every 61st f32 bit pattern (both signs, every exponent: NaNs, infinities,
+    /// subnormals), and on the 8 192 values around each byte's boundary `(b − ½)/255`.
+    #[test]
+    fn quantisation_is_the_cast_of_the_clipped_value() {
+        let cast = |c: f32| if c.is_finite() { (c.clamp(0.0, 1.0) * 255.0 + 0.5) as u8 } else { 0 };
+        for bits in (0..=u32::MAX).step_by(61) {
+            let c = f32::from_bits(bits);
+            assert_eq!(quantize_u8(c), cast(c), "{c:e} ({bits:#x})");
+        }
+        for b in 1..=255u32 {
+            let boundary = ((b as f32 - 0.5) / 255.0).to_bits();
+            for bits in boundary - 4096..boundary + 4096 {
+                let c = f32::from_bits(bits);
+                assert_eq!(quantize_u8(c), cast(c), "{c:e} near byte {b}");
+            }
+        }
     }
 
     #[test]
