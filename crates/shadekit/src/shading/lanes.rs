@@ -186,14 +186,9 @@ pub(crate) fn shininess_powers<const N: usize>(b: &Lanes<N>, x: &[f32; N], lanes
         (all, any, widest) = (all & (n != 0), any | (n != 0), widest | n);
         uniform &= n == first;
     }
-    let general = |powers: &mut [f32; POW_CHUNK]| {
-        for i in lanes.clone() {
-            powers[i - start] = pow(x[i], b.shininess[i]);
-        }
-    };
     let mut powers = [0.0f32; POW_CHUNK];
     if !any {
-        general(&mut powers);
+        general_powers(b, x, lanes, &mut powers);
     } else if uniform {
         // One whole exponent (one material, most often): no per-lane choices.
         powers = pow_whole_uniform(base, first);
@@ -201,13 +196,25 @@ pub(crate) fn shininess_powers<const N: usize>(b: &Lanes<N>, x: &[f32; N], lanes
         powers = pow_whole_lanes(base, whole, u32::BITS - widest.leading_zeros());
         if !all {
             let mut fractional = [0.0f32; POW_CHUNK];
-            general(&mut fractional);
+            general_powers(b, x, lanes, &mut fractional);
             for k in 0..POW_CHUNK {
                 powers[k] = if whole[k] != 0 { powers[k] } else { fractional[k] };
             }
         }
     }
     powers
+}
+
+/// `pow(x[i], shininess[i])` of lanes `lanes` into `powers` (entry `i − start`). A function,
+/// not a closure in [`shininess_powers`]: the kernels' dispatched copies inline functions but
+/// call closures compiled for the baseline (a textbook frame with a fractional shininess took
+/// half as long again that way).
+#[inline(always)]
+fn general_powers<const N: usize>(b: &Lanes<N>, x: &[f32; N], lanes: Range<usize>, powers: &mut [f32; POW_CHUNK]) {
+    let start = lanes.start;
+    for i in lanes {
+        powers[i - start] = pow(x[i], b.shininess[i]);
+    }
 }
 
 /// Lane `i`'s sum of the lights before this one, +0 for the kernel's first direct light
