@@ -549,21 +549,35 @@ struct Unfinished {
     divisor: [f32; BATCH],
     /// −1 on back faces: the normal is flipped.
     sign: [f32; BATCH],
-    /// A [`Finish`].
-    finish: [u8; BATCH],
+    /// A [`Finish`]; [`FINISH_CHUNK`] entries past the batch, which [`Self::note`] may write.
+    finish: [u8; BATCH + FINISH_CHUNK],
 }
+
+/// The entries of [`Unfinished::finish`] written at a time.
+const FINISH_CHUNK: usize = 16;
 
 impl Default for Unfinished {
     fn default() -> Self {
-        Unfinished { chunks: 0, divisor: [1.0; BATCH], sign: [1.0; BATCH], finish: [Finish::Done as u8; BATCH] }
+        Unfinished {
+            chunks: 0,
+            divisor: [1.0; BATCH],
+            sign: [1.0; BATCH],
+            finish: [Finish::Done as u8; BATCH + FINISH_CHUNK],
+        }
     }
 }
 
 impl Unfinished {
-    /// Notes what is left to do to `lanes` (not empty).
+    /// Notes what is left to do to `lanes` (not empty). In whole chunks of [`FINISH_CHUNK`]
+    /// entries, which may run past the lanes: those after them are noted again when they are
+    /// gathered, or are past the batch's last lane, which nothing reads. (A fill of exactly
+    /// the lanes was a call to `memset` per triangle: 1–2 % of a big mesh's frame.)
     #[inline(always)]
     fn note(&mut self, lanes: std::ops::Range<usize>, finish: Finish) {
-        self.finish[lanes.clone()].fill(finish as u8);
+        for c in lanes.clone().step_by(FINISH_CHUNK) {
+            let chunk: &mut [u8; FINISH_CHUNK] = (&mut self.finish[c..c + FINISH_CHUNK]).try_into().expect("a chunk");
+            *chunk = [finish as u8; FINISH_CHUNK];
+        }
         if !matches!(finish, Finish::Done) {
             let (first, last) = (lanes.start / VECTOR_LANES, (lanes.end - 1) / VECTOR_LANES);
             self.chunks |= (u32::MAX >> (31 - last)) & (u32::MAX << first);
