@@ -9,6 +9,7 @@
 
 use super::clip::{clip_triangle, is_inside_xyzw, ClipVertex, Clipped, GUARD_BAND, MAX_CLIPPED_CORNERS};
 use super::SUBPIXEL_ONE;
+use crate::shading::transcendental::ROUND_MAGIC;
 use glam::{Vec3, Vec4};
 
 /// Which faces survive culling.
@@ -56,10 +57,11 @@ const BACK_FACING: u32 = 1 << 31;
 /// the clipped polygon's fan piece.
 const SWAPPED: u32 = 1 << 30;
 /// Where the piece starts in `draw_and_flags`: three bits, for the fan pieces 1 to 7 of a
-/// clipped polygon of up to 9 corners.
+/// clipped polygon of up to 9 corners, just below [`SWAPPED`].
 const PIECE_SHIFT: u32 = 27;
+const PIECE_MASK: u32 = (SWAPPED >> PIECE_SHIFT) - 1;
 const DRAW_MASK: u32 = (1 << PIECE_SHIFT) - 1;
-const _: () = assert!(MAX_CLIPPED_CORNERS - 2 < 1 << 3 && SWAPPED >> PIECE_SHIFT == 1 << 3);
+const _: () = assert!(MAX_CLIPPED_CORNERS - 2 <= PIECE_MASK as usize);
 /// The most draws a frame can hold: a raster triangle keeps its draw's index in 27 bits.
 pub const MAX_DRAWS: usize = DRAW_MASK as usize + 1;
 
@@ -80,7 +82,7 @@ impl RasterTriangle {
 
     #[inline]
     fn piece(&self) -> u32 {
-        (self.draw_and_flags >> PIECE_SHIFT) & 7
+        (self.draw_and_flags >> PIECE_SHIFT) & PIECE_MASK
     }
 
     #[inline]
@@ -268,10 +270,6 @@ impl Viewport {
         (snap(wx), snap(wy), nz * 0.5 + 0.5, inv_w)
     }
 }
-
-/// 1.5·2⁵²: adding it to an f64 below 2⁵¹ in magnitude rounds it to an integer (ties to even),
-/// which is then the low bits of the sum's bit pattern.
-const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 
 /// `t as i32` for |t| < 2³¹ (what set-up's coordinates are), in operations that vectorise:
 /// Rust's saturating `as i32` from f64 (NaN to 0, clamped to the i32 range) was compiled lane

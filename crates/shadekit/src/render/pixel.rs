@@ -496,7 +496,7 @@ simd_dispatch! {
 const DEFER_BELOW: usize = VECTOR_LANES;
 
 /// Lanes of an AVX2 vector of f32: the chunk [`finish_lit`] takes at a time, and the width a
-/// triangle's lanes are interpolated in when they fill one.
+/// triangle's lanes are interpolated in when they fill one but not a [`WIDE_LANES`] chunk.
 const VECTOR_LANES: usize = 8;
 const _: () = assert!(BATCH.is_multiple_of(VECTOR_LANES) && BATCH / VECTOR_LANES <= 32);
 

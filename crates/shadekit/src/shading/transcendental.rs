@@ -52,7 +52,7 @@ const LN_2: f64 = std::f64::consts::LN_2;
 /// Bit pattern of √½ in f64: the lower end of the mantissa range.
 const SQRT_HALF_BITS: u64 = 0x3FE6_A09E_667F_3BCD;
 /// 1.5·2⁵²: adding it rounds an f64 below 2⁵¹ in magnitude to an integer, kept in the low bits.
-const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+pub(crate) const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 /// The bits of [`ROUND_MAGIC`]: `from_bits(ROUND_MAGIC_BITS + k) − ROUND_MAGIC = k` for small integers k.
 const ROUND_MAGIC_BITS: u64 = 0x4338_0000_0000_0000;
 
