@@ -416,6 +416,35 @@ def fmt_range(xs):
     return "—" if not xs else f"{min(xs):.2f}–{max(xs):.2f}×"
 
 
+STAGES = [("vertex", "vertex"), ("setup", "set-up"), ("vertex_lighting", "vertex lighting"), ("binning", "binning"),
+          ("tiles", "tiles"), ("other", "other")]
+
+
+def stage_table(cases):
+    """Where shadekit's 1080p frames go: each stage's median with all threads and with one, and
+    the speed-up (`stages_ms` of `shadekit bench`); no lines without such cases."""
+    rows = [c for c in cases if (c["width"], c["height"]) == (1920, 1080)
+            and all(c.get(k) and "stages_ms" in c[k] for k in ("shadekit", "shadekit-1"))]
+    if not rows:
+        return []
+    lines = ["", "Where shadekit's 1080p frame goes (`stages_ms`: each stage's median ms with all threads / one thread, "
+             "and the speed-up; the median of the rounds' medians):", "",
+             "| scene | " + " | ".join(label for _, label in STAGES) + " |", "|---|" + "--:|" * len(STAGES)]
+    for c in rows:
+        n, one = c["shadekit"]["stages_ms"], c["shadekit-1"]["stages_ms"]
+        cells = [stage_cell(n.get(k), one.get(k)) for k, _ in STAGES]
+        lines.append(f"| {c['scene']} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def stage_cell(n, one):
+    if n is None or one is None:
+        return "—"
+    fmt = lambda v: f"{v:.1f}" if v >= 10 else f"{v:.2f}"  # noqa: E731
+    speed_up = f" ({one / n:.2f}×)" if n >= 0.05 else ""
+    return f"{fmt(n)} / {fmt(one)}{speed_up}"
+
+
 def fmt_tris(n):
     return f"{n / 1e6:.2f} M" if n >= 1e6 else f"{n / 1e3:.1f} k" if n >= 1e3 else str(n)
 
@@ -446,6 +475,7 @@ def tables(res):
                      "case). three.js/SwiftShader: one round.")
     lines.append("¹ three.js has no Gouraud shading for MeshPhongMaterial: skipped (shadekit draws the native scene with "
                  "`\"shading\": \"gouraud\"`, llvmpipe lights per vertex).")
+    lines.extend(stage_table(res["cases"]))
     lines.append("")
     lines.append(f"Memory and set-up (shadekit: peak RSS of the `shadekit bench` process with all threads, and in brackets net "
                  f"of the process's own {base / MIB:.1f} MiB (a 16×16 frame of 80 triangles); vertex data = "
@@ -713,9 +743,9 @@ def one_round_is_enough(report):
 
 def merge_rounds(reports):
     """One renderer's rounds of a case as one report: the median of the rounds' medians (their
-    list in `rounds_ms`), the extremes of their frames, the highest peak RSS; the rest (set-up
-    times, warm-up frames) from the round whose median is the middle one. An error in any round
-    is the case's result."""
+    list in `rounds_ms`), the extremes of their frames, the highest peak RSS, each stage's median
+    of the rounds' (`stages_ms`, shadekit's); the rest (set-up times, warm-up frames) from the
+    round whose median is the middle one. An error in any round is the case's result."""
     for r in reports:
         if "error" in r:
             return r
@@ -729,6 +759,10 @@ def merge_rounds(reports):
     rss = [r["peak_rss_bytes"] for r in reports if "peak_rss_bytes" in r]
     if rss:
         merged["peak_rss_bytes"] = max(rss)
+    stages = [r["stages_ms"] for r in reports if "stages_ms" in r]
+    merged.pop("stages_ms", None)
+    if len(stages) == len(reports):
+        merged["stages_ms"] = {k: round(statistics.median(s[k] for s in stages), 3) for k in stages[0]}
     return merged
 
 

@@ -84,6 +84,16 @@ class Rounds(unittest.TestCase):
         self.assertEqual(reports[2]["median_ms"], 6.0)
         self.assertNotIn("rounds_ms", reports[2])
 
+    def test_each_stage_time_is_the_median_of_its_rounds(self):
+        stages = lambda tiles, setup: {"setup": setup, "tiles": tiles}  # noqa: E731
+        m = run.merge_rounds([frame(9.0, min_ms=8.0, max_ms=9.5, stages_ms=stages(7.0, 1.0)),
+                              frame(5.0, min_ms=4.0, max_ms=6.0, stages_ms=stages(4.0, 0.5)),
+                              frame(6.0, min_ms=5.0, max_ms=7.0, stages_ms=stages(3.0, 2.0))])
+        self.assertEqual(m["stages_ms"], {"setup": 1.0, "tiles": 4.0})
+        # A round without them (an older binary): none.
+        self.assertNotIn("stages_ms", run.merge_rounds([frame(1.0, min_ms=1.0, max_ms=1.0, stages_ms=stages(1.0, 0.1)),
+                                                        frame(2.0, min_ms=2.0, max_ms=2.0)]))
+
     def test_an_even_number_of_rounds_averages_the_middle_two(self):
         m = run.merge_rounds([frame(4.0, min_ms=3.0, max_ms=5.0), frame(2.0, min_ms=1.0, max_ms=2.5)])
         self.assertEqual(m["median_ms"], 3.0)
@@ -117,8 +127,11 @@ def results():
     phong = {
         "scene": "bunny", "width": 1920, "height": 1080, "triangles": 3674, "shading": "phong",
         "vertex_bytes": mib, "frame_bytes": 2 * mib, "budget_bytes": 5 * mib,
-        "shadekit": frame(5.0, threads=2, peak_rss_bytes=6 * mib, prepare_ms=2.0, rounds_ms=[5.0, 4.0, 6.0]),
-        "shadekit-1": frame(9.5),
+        "shadekit": frame(5.0, threads=2, peak_rss_bytes=6 * mib, prepare_ms=2.0, rounds_ms=[5.0, 4.0, 6.0],
+                          stages_ms={"vertex": 0.02, "setup": 0.05, "vertex_lighting": 0.0, "binning": 0.04,
+                                     "tiles": 4.7, "other": 0.01}),
+        "shadekit-1": frame(9.5, stages_ms={"vertex": 0.03, "setup": 0.09, "vertex_lighting": 0.0, "binning": 0.07,
+                                            "tiles": 9.2, "other": 0.01}),
         "llvmpipe": frame(15.0, upload_ms=1.0, first_frame_ms=30.0, rounds_ms=[15.0, 14.0, 21.0]),
         "threejs": frame(30.0, fetch_ms=10.0, parse_ms=5.0, first_frame_ms=80.0),
     }
@@ -162,6 +175,16 @@ class Tables(unittest.TestCase):
         # 7 − 2 = 5 MiB net against a 4 MiB budget.
         self.assertEqual(memory[5:7], ["7.0 (5.0)", "**no**"])
         self.assertIn("- bunny-gouraud 512x512 llvmpipe: context lost", self.md)
+
+    def test_the_1080p_frames_stages_with_all_threads_and_one(self):
+        header = self.md.index("| scene | vertex | set-up | vertex lighting | binning | tiles | other |")
+        end = self.md.index("", header)
+        rows = self.md[header + 2:end]
+        self.assertEqual(len(rows), 1, "only the 1080p case, which has stage times")
+        cells = [c.strip() for c in rows[0].split("|")[1:-1]]
+        # A stage under 0.05 ms gets no speed-up: its clock readings are most of it.
+        self.assertEqual(cells, ["bunny", "0.02 / 0.03", "0.05 / 0.09 (1.80×)", "0.00 / 0.00", "0.04 / 0.07",
+                                 "4.70 / 9.20 (1.96×)", "0.01 / 0.01"])
 
     def test_the_cli_time_and_the_notes_follow_the_tables(self):
         text = "\n".join(self.md)

@@ -6,7 +6,8 @@
 //! resolved 8-bit image, the equivalent of a GPU renderer's draw plus read-back. Frames are
 //! rendered into one reused image ([`Renderer::render_into`]), as the GPU peers read back into
 //! one preallocated buffer. One JSON line on stdout: what `bench/run` reads, and what anyone
-//! can time from outside.
+//! can time from outside; `stages_ms` says where the timed frames' time went, each stage's
+//! median ([`Renderer::stage_times`]).
 //!
 //! With `--ab` (a build with the `ab` feature) the frames alternate between versions A and B
 //! of the code under test (`shadekit::ab`), A first, warm-up frames included, and the line gets
@@ -16,7 +17,7 @@
 use crate::args::BenchArgs;
 use crate::{load_scene, Failure};
 use shadekit::io::{Limits, LoadOptions};
-use shadekit::render::{RenderError, RenderOptions, Renderer};
+use shadekit::render::{RenderError, RenderOptions, Renderer, StageTimes};
 use std::time::Instant;
 
 pub fn run(args: BenchArgs) -> Result<(), Failure> {
@@ -31,7 +32,7 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     }
     let start = Instant::now();
     let scene = load_scene(&args.input, &LoadOptions { limits, camera: args.camera.clone(), size: args.size })?.scene;
-    let options = RenderOptions { size: args.size, threads: args.threads, ..Default::default() };
+    let options = RenderOptions { size: args.size, threads: args.threads, time_stages: true, ..Default::default() };
     let renderer = Renderer::new(&scene, options).map_err(|e| match e {
         RenderError::Threads { .. } => Failure::Other(e.into()),
         other => Failure::BadInput(format!("{}: {other}", args.input.display())),
@@ -60,11 +61,13 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         warmup_frames += 1;
     }
     let mut times = Vec::with_capacity(args.frames as usize);
+    let mut stages = Vec::with_capacity(args.frames as usize);
     for _ in 0..args.frames {
         let t = Instant::now();
         render(&mut frame);
         times.push(ms(t.elapsed()));
         std::hint::black_box(&frame);
+        stages.push(renderer.stage_times());
     }
     shadekit::ab::set_b(false);
     let ab = args.ab.then(|| ab_summary(&times));
@@ -88,6 +91,7 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         "min_ms": round3(min),
         "max_ms": round3(max),
         "prepare_ms": round3(prepare_ms),
+        "stages_ms": stage_medians(&stages),
     });
     if let Some(ab) = ab {
         line["ab"] = ab;
@@ -112,6 +116,21 @@ fn ab_summary(times: &[f64]) -> serde_json::Value {
         "a_median_ms": median(a).map(round3),
         "b_median_ms": median(b).map(round3),
         "b_over_a": median(ratios).map(|r| (r * 10_000.0).round() / 10_000.0),
+    })
+}
+
+/// Each stage's median over the timed frames (`Renderer::stage_times`), and the median of
+/// what the rest of a frame took: where the frame's time goes, and with `--threads`, which
+/// stages gain from more threads.
+fn stage_medians(stages: &[StageTimes]) -> serde_json::Value {
+    let of = |f: fn(&StageTimes) -> std::time::Duration| median(stages.iter().map(|s| ms(f(s))).collect()).map(round3);
+    serde_json::json!({
+        "vertex": of(|s| s.vertex),
+        "setup": of(|s| s.setup),
+        "vertex_lighting": of(|s| s.vertex_lighting),
+        "binning": of(|s| s.binning),
+        "tiles": of(|s| s.tiles),
+        "other": of(|s| s.total.saturating_sub(s.vertex + s.setup + s.vertex_lighting + s.binning + s.tiles)),
     })
 }
 

@@ -85,6 +85,7 @@ fn run_render(args: RenderArgs) -> Result<(), Failure> {
         threads: args.threads,
         aovs: args.aov.clone(),
         float_layers: args.exr.is_some(),
+        ..Default::default()
     };
     let renderer = Renderer::new(&scene, options).map_err(|e| match e {
         RenderError::Threads { .. } => Failure::Other(e.into()),

@@ -132,6 +132,16 @@ fn bench_prints_one_json_line_and_writes_the_last_frame() {
         (line["min_ms"].as_f64().unwrap(), line["median_ms"].as_f64().unwrap(), line["max_ms"].as_f64().unwrap());
     assert!(0.0 <= min && min <= median && median <= max, "{line}");
     assert!(line["prepare_ms"].as_f64().unwrap() >= 0.0);
+    // Where the frames' time went: each stage's median, none of them more than the slowest
+    // frame, the tiles more than nothing.
+    let stages = line["stages_ms"].as_object().expect("stages_ms");
+    let names: Vec<&str> = stages.keys().map(String::as_str).collect();
+    assert_eq!(names.len(), 6, "{line}");
+    for name in ["vertex", "setup", "vertex_lighting", "binning", "tiles", "other"] {
+        let t = stages[name].as_f64().unwrap_or_else(|| panic!("{name}: {line}"));
+        assert!((0.0..=max).contains(&t), "{name}: {line}");
+    }
+    assert!(stages["tiles"].as_f64().unwrap() > 0.0, "{line}");
     let (w, h, _) = shadekit::image::read_png_rgb8(&png).unwrap();
     assert_eq!((w, h), (32, 24));
 }

@@ -8,6 +8,7 @@
 //! closed mesh, half its vertices.
 
 use super::prepare::{Draw, Mode, Prepared};
+use super::timing::{StageTimes, Stopwatch};
 use crate::raster::setup::{setup_projected, setup_triangle, DrawSetup, RasterTriangle, Viewport};
 use crate::raster::triangles::{Chunked, MAX_CHUNK_LEN};
 use crate::raster::vertex::{refill, transform, VertexOutput, VertexTransform};
@@ -325,11 +326,19 @@ impl Prepared<'_> {
 
     /// The frame's geometry work. `recycled`: an earlier frame's buffers, whose allocations
     /// this frame reuses (a frame of a big mesh would otherwise allocate, fault in and free its
-    /// size in memory each time). `keep_geometry`: as for [`Self::vertex_stage`].
-    pub fn geometry_pass(&self, recycled: Recycled, keep_geometry: bool) -> GeometryPass {
+    /// size in memory each time). `keep_geometry`: as for [`Self::vertex_stage`]. Its three
+    /// stages' times go to `times`, as laps of `watch`.
+    pub fn geometry_pass(
+        &self,
+        recycled: Recycled,
+        keep_geometry: bool,
+        watch: &mut Stopwatch,
+        times: &mut StageTimes,
+    ) -> GeometryPass {
         let Recycled { chunks: mut recycled, mut vertices, .. } = recycled;
         vertices.resize_with(self.draws.len(), DrawVertices::default);
         self.draws.par_iter().zip(&mut vertices).for_each(|(d, v)| self.vertex_stage(d, keep_geometry, v));
+        times.vertex = watch.lap();
         // Set-up work in chunks of `chunk` triangles in (draw, triangle) order, a chunk spanning
         // draws where they are small, so one big mesh spreads over the threads and many small
         // ones do not make many tiny chunks.
@@ -363,8 +372,10 @@ impl Prepared<'_> {
                 tris
             })
             .collect();
+        times.setup = watch.lap();
         // Gouraud vertices are lit once set-up has marked the ones its triangles use.
         self.draws.par_iter().zip(&mut vertices).for_each(|(d, v)| self.light_vertices(d, v));
+        times.vertex_lighting = watch.lap();
         GeometryPass { vertices, triangles: Chunked::new(chunks) }
     }
 }

@@ -12,8 +12,10 @@ mod geometry_pass;
 mod pixel;
 mod prepare;
 mod resolve;
+mod timing;
 
 pub use auto_camera::auto_camera;
+pub use timing::StageTimes;
 
 use crate::image::{Aov, FloatLayer, Frame, Pixels, RenderReport, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 use crate::raster::bin::Bins;
@@ -24,6 +26,7 @@ use prepare::Prepared;
 use resolve::AovValue;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
+use timing::Stopwatch;
 
 /// How to render.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -36,6 +39,9 @@ pub struct RenderOptions {
     pub aovs: Vec<Aov>,
     /// Also produce linear float layers (for the EXR).
     pub float_layers: bool,
+    /// Time each stage of every frame ([`Renderer::stage_times`]; it reads a clock, which not
+    /// every target has).
+    pub time_stages: bool,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -59,6 +65,8 @@ pub struct Renderer<'s> {
     recycled: Mutex<geometry_pass::Recycled>,
     /// Whether every draw's pixels go through the lit batches (lit per pixel, or Gouraud).
     all_batched: bool,
+    /// The last frame's stage times (zero unless `options.time_stages`).
+    stage_times: Mutex<StageTimes>,
 }
 
 /// Renders `scene` once.
@@ -231,7 +239,14 @@ impl<'s> Renderer<'s> {
             None => None,
         };
         let all_batched = prepared.draws.iter().all(|d| prepared.mode_batched(d.mode));
-        Ok(Renderer { prepared, options, pool, recycled: Default::default(), all_batched })
+        Ok(Renderer {
+            prepared,
+            options,
+            pool,
+            recycled: Default::default(),
+            all_batched,
+            stage_times: Default::default(),
+        })
     }
 
     pub fn width(&self) -> u32 {
@@ -257,6 +272,12 @@ impl<'s> Renderer<'s> {
             Some(pool) => pool.install(|| self.render_frame(frame)),
             None => self.render_frame(frame),
         }
+    }
+
+    /// How long each stage of the last frame rendered took; all zero unless
+    /// [`RenderOptions::time_stages`] asked for it (or before the first frame).
+    pub fn stage_times(&self) -> StageTimes {
+        *lock(&self.stage_times)
     }
 
     /// Sizes `frame`'s buffers for this renderer. Every pixel of the colour image and of the
@@ -307,11 +328,14 @@ impl<'s> Renderer<'s> {
 
     fn render_frame(&self, frame: &mut Frame) {
         let p = &self.prepared;
+        let mut watch = Stopwatch::start(self.options.time_stages);
+        let mut times = StageTimes::default();
         let w = p.width as usize;
         let mut recycled = std::mem::take(&mut *lock(&self.recycled));
         let tile_lists = std::mem::take(&mut recycled.tile_lists);
-        let pass = p.geometry_pass(recycled, !self.colour_only());
+        let pass = p.geometry_pass(recycled, !self.colour_only(), &mut watch, &mut times);
         let bins = Bins::from_chunks_into(&pass.triangles, p.width, p.height, tile_lists);
+        times.binning = watch.lap();
         self.reset_frame(frame);
         // A band is one row of tiles: a contiguous run of image rows in every buffer, so the
         // bands render in parallel straight into the frame.
@@ -350,6 +374,8 @@ impl<'s> Renderer<'s> {
         let bands: Vec<Mutex<Option<Band>>> = bands.into_iter().map(|b| Mutex::new(Some(b))).collect();
         let non_finite: Vec<Mutex<Vec<(u32, u32)>>> = bands.iter().map(|_| Mutex::new(Vec::new())).collect();
         let next = AtomicUsize::new(0);
+        // Not a stage: sizing the buffers and handing out the bands.
+        watch.lap();
         rayon::broadcast(|_| {
             let mut scratch = TileScratch::default();
             while let Some(&ty) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
@@ -372,6 +398,7 @@ impl<'s> Renderer<'s> {
                 *lock(&non_finite[ty]) = found;
             }
         });
+        times.tiles = watch.lap();
         let non_finite: Vec<Vec<(u32, u32)>> =
             non_finite.into_iter().map(|m| m.into_inner().unwrap_or_else(|e| e.into_inner())).collect();
         *lock(&self.recycled) = pass.recycle(bins.lists);
@@ -381,6 +408,8 @@ impl<'s> Renderer<'s> {
                 frame.report.non_finite_examples.push(pixel);
             }
         }
+        times.total = watch.total();
+        *lock(&self.stage_times) = times;
     }
 
     /// Rasterizes, shades and resolves one tile into its band of the frame.
