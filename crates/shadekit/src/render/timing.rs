@@ -1,8 +1,6 @@
 //! How long each stage of a frame took: where a frame's time goes, and which stages gain from
-//! more threads — on a machine whose memory bandwidth one core fills, the stages that stream a
-//! big mesh's buffers (vertex, set-up, vertex lighting, binning) gain little from a second,
-//! while the tiles gain nearly twice (bench/NOTES.md). Measured only where
-//! [`RenderOptions::time_stages`](super::RenderOptions::time_stages) asks: the clock
+//! more threads (`shadekit bench` reports them; bench/NOTES.md reads a run's table). Measured
+//! only where [`RenderOptions::time_stages`](super::RenderOptions::time_stages) asks: the clock
 //! (`std::time::Instant`) is not on every target the library builds for.
 
 use std::time::{Duration, Instant};
