@@ -74,8 +74,8 @@ pub struct RenderArgs {
     /// Lighting model, overriding the scene's.
     #[arg(long, value_enum)]
     pub model: Option<ModelArg>,
-    /// AOVs to write next to the output as <stem>.<aov>.png: ambient, diffuse, specular,
-    /// emissive, normal, depth, washout (comma-separated).
+    /// AOVs to write next to the output as STEM.AOV.png (STEM: the output without .png):
+    /// ambient, diffuse, specular, emissive, normal, depth, washout (comma-separated).
     #[arg(long, value_delimiter = ',', value_parser = parse_aov)]
     pub aov: Vec<Aov>,
     /// Render threads (default: all cores).

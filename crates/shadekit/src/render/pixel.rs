@@ -84,7 +84,7 @@ pub struct TriangleShader<'a> {
     /// `Σ λₖ/wₖ`: the perspective divisor.
     divisor: Plane<f32>,
     /// View-space position and normal; `None` where the draw keeps none (see
-    /// [`DrawVertices`](super::geometry_pass::DrawVertices)).
+    /// [`DrawVertices`]).
     position: Option<Plane<Vec3>>,
     normal: Option<Plane<Vec3>>,
     color: Option<Plane<Vec3>>,
@@ -801,9 +801,10 @@ fn sum_gouraud_lane<const EMITTED: bool>(
 /// What a [`LitBatch`]'s lanes hold.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BatchKind {
-    /// Surface points to light ([`Prepared::gather_lit`]).
+    /// Surface points to light ([`interpolate_lit`]).
     Lit,
-    /// Terms interpolated from lit vertices ([`Prepared::gather_gouraud`]): nothing to light.
+    /// Terms interpolated from lit vertices ([`interpolate_gouraud`], or only their sums:
+    /// [`sum_gouraud`]): nothing to light.
     Gouraud,
 }
 
@@ -832,7 +833,7 @@ const CHUNK_STEPS: [f32; QUEUE_CHUNK] = {
 /// Up to [`BATCH`] pixels waiting for their lighting, as lanes.
 ///
 /// Pixels come in as row runs ([`LitBatch::queue_run`]), whose lanes get their coordinates;
-/// then one gather ([`Prepared::gather_lit`], [`Prepared::gather_gouraud`]) interpolates all
+/// then one gather ([`Prepared::gather`]) interpolates all
 /// the lanes queued since the last, which belong to one triangle: a triangle's runs of a tile
 /// are queued together, so the interpolation fills whole vectors even where the runs are short.
 pub struct LitBatch {

@@ -1,7 +1,8 @@
 //! The top level of a native scene, its camera and its lights (DESIGN.md §4).
 //!
 //! Fields are read in an order that lets later checks depend on earlier ones: `model` first
-//! (tone mapping is a threejs-model feature), `size` through [`Limits::check_image_size`], then
+//! (tone mapping is a threejs-model feature), `size` through
+//! [`Limits::check_image_size`](crate::io::Limits::check_image_size), then
 //! the camera, lights, the material map and finally the object tree, which refers to the
 //! materials by name. Angles stay in degrees where the scene model keeps degrees (the camera's
 //! `fov`, a spot light's `angle`).
