@@ -2,12 +2,14 @@
 """bench/run: shadekit against Mesa llvmpipe and three.js r187 on SwiftShader, side by side, in one
 run on one machine. See bench/NOTES.md for what each column means; `bench/run --help` for options.
 
-Per case (scene x resolution), in this order: `shadekit bench` with all threads, with 1 thread,
-the llvmpipe peer (lib/llvmpipe_peer.py, one process for the run), the three.js peer
+Per case (scene x resolution), in this order: `shadekit bench` with all threads, with 1 thread
+(followed by the machine's own 1→N speed-up: lib/probe.c, arithmetic only, no memory traffic), the
+llvmpipe peer (lib/llvmpipe_peer.py, one process for the run), the three.js peer
 (lib/threejs-peer.mjs: one Chromium for the run). Every renderer: warm-up frames (at least K and
-at least T ms of them), then timed frames, median reported; a frame is the render plus the read-back of the 8-bit image to memory;
-scene load/upload/first-frame times are reported apart. At 512x512 every renderer's last frame is
-saved under bench/out/pictures/ and compared with shadekit's.
+at least T ms of them), then timed frames, median reported; a frame is the render plus the
+read-back of the 8-bit image to memory; scene load/upload/first-frame times are reported apart.
+At 512x512 every renderer's last frame is saved under bench/out/pictures/ and compared with
+shadekit's.
 
 shadekit (both thread counts) and llvmpipe are measured in R rounds per case, one after the other
 in each round (R = 3 by default), and each one's time is the median of its rounds' medians: the
@@ -294,6 +296,38 @@ def shadekit_bench_rss(exe, scene_file, camera, w, h, frames, warmup, warmup_ms,
     return r
 
 
+PROBE_SOURCE = BENCH / "lib" / "probe.c"
+
+
+def build_probe():
+    """lib/probe.c compiled into bench/out/ (None, with a message, where no C compiler works:
+    the run goes on without the machine's 1→N column)."""
+    cc = os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
+    exe = OUT / "probe"
+    if not cc:
+        log("no C compiler (cc, gcc or $CC): the machine's own 1→N speed-up is not measured")
+        return None
+    r = subprocess.run([cc, "-O2", "-pthread", "-o", str(exe), str(PROBE_SOURCE)], capture_output=True, text=True)
+    if r.returncode != 0:
+        log(f"{cc} could not build {PROBE_SOURCE.relative_to(ROOT)}: the machine's own 1→N speed-up is not measured\n"
+            f"{r.stderr.strip()[-400:]}")
+        return None
+    return exe
+
+
+def run_probe(probe):
+    """The machine's own 1→N speed-up now (lib/probe.c's median of 15 pairs, ~0.5 s), or None."""
+    if probe is None:
+        return None
+    try:
+        p = subprocess.run([str(probe)], capture_output=True, text=True, timeout=120)
+    except subprocess.TimeoutExpired:
+        return None
+    if p.returncode != 0:
+        return None
+    return json.loads(p.stdout)["speedup"]
+
+
 # ---------------------------------------------------------------------------- machine
 
 
@@ -408,6 +442,11 @@ def ratio(a, b):
     return a["median_ms"] / b["median_ms"]
 
 
+def machine_speedup(one_thread):
+    """The machine's own 1→N speed-up, taken with the one-thread rounds (None: not measured)."""
+    return one_thread.get("machine_speedup") if one_thread and "error" not in one_thread else None
+
+
 def fmt_ratio(x):
     return "—" if x is None else f"{x:.2f}×"
 
@@ -453,15 +492,15 @@ def tables(res):
     lines = []
     base = res.get("shadekit_baseline_rss_bytes") or 0
     lines.append("| scene | size | triangles | shadekit ms | shadekit 1 thr ms | llvmpipe ms | three.js/SwiftShader ms "
-                 "| llvmpipe ÷ shadekit | by round | swiftshader ÷ shadekit | 1→N speed-up |")
-    lines.append("|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|")
+                 "| llvmpipe ÷ shadekit | by round | swiftshader ÷ shadekit | 1→N speed-up | machine's 1→N |")
+    lines.append("|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|")
     for c in res["cases"]:
         sk, sk1, lp, tj = (c.get(k) for k in ["shadekit", "shadekit-1", "llvmpipe", "threejs"])
         tj_cell = "n/a¹" if c["shading"] == "gouraud" and "threejs" in res["settings"]["renderers"] else fmt_ms(tj)
         lines.append(f"| {c['scene']} | {c['width']}×{c['height']} | {fmt_tris(c['triangles'])} | {fmt_ms(sk)} | {fmt_ms(sk1)} "
                      f"| {fmt_ms(lp)} | {tj_cell} | {fmt_ratio(ratio(lp, sk))} | {fmt_range(round_ratios(lp, sk))} "
                      f"| {fmt_ratio(ratio(tj, sk))} "
-                     f"| {fmt_ratio(ratio(sk1, sk))} |")
+                     f"| {fmt_ratio(ratio(sk1, sk))} | {fmt_ratio(machine_speedup(sk1))} |")
     threads = next((c["shadekit"].get("threads") for c in res["cases"] if c.get("shadekit") and "threads" in c["shadekit"]), None)
     lines.append("")
     st = res["settings"]
@@ -473,6 +512,10 @@ def tables(res):
                      f"within each case (one round where a renderer's first took over {LONG_ROUND_S} s of frames); \"by round\": the "
                      "lowest and highest llvmpipe ÷ shadekit of one round's two times (how far the machine moved during the "
                      "case). three.js/SwiftShader: one round.")
+    lines.append("1→N speed-up: shadekit 1 thr ÷ shadekit. machine's 1→N: the speed-up of arithmetic alone on this "
+                 "machine (bench/lib/probe.c: eight independent chains per thread, no memory traffic, N× on N free cores; "
+                 "the median of 15 pairs), timed right after each one-thread round, the median of the rounds' — what the "
+                 "machine gave any program at that moment.")
     lines.append("¹ three.js has no Gouraud shading for MeshPhongMaterial: skipped (shadekit draws the native scene with "
                  "`\"shading\": \"gouraud\"`, llvmpipe lights per vertex).")
     lines.extend(stage_table(res["cases"]))
@@ -608,6 +651,7 @@ def measure(a, argv, exe, t_start, phases, t):
         "notes": [],
     }
 
+    probe = build_probe() if "shadekit-1" in a.renderers else None
     if "shadekit" in a.renderers:
         # The process's own footprint (binary, libraries, thread stacks): a 16x16 frame of 80 triangles.
         base = shadekit_bench_rss(exe, SCENES / manifest["scenes"]["overdraw"]["files"]["shadekit"], "camera-1x1", 16, 16, 1, 0, 0)
@@ -657,8 +701,11 @@ def measure(a, argv, exe, t_start, phases, t):
                             shadekit_bench_rss(exe, sk_file, sk_cam, w, h, 1, 0, 0, png=png)
                             pngs["shadekit"] = png
                     elif r == "shadekit-1":
-                        rounds[r].append(shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, a.warmup_ms,
-                                                            threads=1))
+                        rep = shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, a.warmup_ms, threads=1)
+                        machine = run_probe(probe)
+                        if machine is not None and "error" not in rep:
+                            rep["machine_speedup"] = machine
+                        rounds[r].append(rep)
                     elif r == "llvmpipe":
                         png = pictures / f"{name}-llvmpipe.png" if keep else None
                         rep = peers["llvmpipe"].request({"header": str(SCENES / s["files"]["llvmpipe"]), "camera": camera,
@@ -744,8 +791,9 @@ def one_round_is_enough(report):
 def merge_rounds(reports):
     """One renderer's rounds of a case as one report: the median of the rounds' medians (their
     list in `rounds_ms`), the extremes of their frames, the highest peak RSS, each stage's median
-    of the rounds' (`stages_ms`, shadekit's); the rest (set-up times, warm-up frames) from the
-    round whose median is the middle one. An error in any round is the case's result."""
+    of the rounds' (`stages_ms`, shadekit's), the median of the rounds' machine speed-ups
+    (`machine_speedup`, shadekit-1's, where every round has one); the rest (set-up times,
+    warm-up frames) from the round whose median is the middle one. An error in any round is the case's result."""
     for r in reports:
         if "error" in r:
             return r
@@ -759,6 +807,12 @@ def merge_rounds(reports):
     rss = [r["peak_rss_bytes"] for r in reports if "peak_rss_bytes" in r]
     if rss:
         merged["peak_rss_bytes"] = max(rss)
+    # The probe's figure taken with each round (shadekit-1's): the median of the rounds'.
+    machine = [r["machine_speedup"] for r in reports if "machine_speedup" in r]
+    merged.pop("machine_speedup", None)
+    if machine and len(machine) == len(reports):
+        merged["machine_speedup"] = round(statistics.median(machine), 4)
+        merged["machine_speedup_rounds"] = machine
     stages = [r["stages_ms"] for r in reports if "stages_ms" in r]
     merged.pop("stages_ms", None)
     if len(stages) == len(reports):
