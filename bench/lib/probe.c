@@ -4,15 +4,18 @@
  * The work is arithmetic only: eight independent chains of double multiply-adds per thread,
  * no memory traffic and nothing shared, split evenly between the threads, so on N free cores
  * it runs N times faster. Each pair times the work on one thread, then on all N; the JSON
- * line gives the median of the pairs' speed-ups (and their extremes). The N − 1 helper threads
- * are started once and spin between pairs, as a render pool's workers do, so a pair times the
- * work and not thread start-up. A virtual machine whose vCPUs share their host's cores with
- * other guests shows it here: the speed-up falls below N by as much as the host takes.
+ * line gives the median of the pairs' speed-ups (and their extremes). N is the number of CPUs
+ * the process may run on. The N − 1 helper threads are started once and spin between pairs, as
+ * a render pool's workers do, so a pair times the work and not thread start-up. A virtual
+ * machine whose vCPUs share their host's cores with other guests shows it here: the speed-up
+ * falls below N by as much as the host takes.
  *
  * Usage: probe [PAIRS [MILLIONS]]   (default 15 pairs of 5 million chain steps)
  * Build: cc -O2 -pthread -o probe probe.c   (bench/run builds it into bench/out/)
  */
+#define _GNU_SOURCE
 #include <pthread.h>
+#include <sched.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -65,7 +68,9 @@ static int cmp(const void *a, const void *b) {
 int main(int argc, char **argv) {
     int pairs = argc > 1 ? atoi(argv[1]) : 15;
     long steps = (argc > 2 ? atol(argv[2]) : 5) * 1000000L;
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    /* The CPUs this process may run on (as shadekit's thread pool counts them). */
+    cpu_set_t allowed;
+    long n = sched_getaffinity(0, sizeof allowed, &allowed) == 0 ? CPU_COUNT(&allowed) : sysconf(_SC_NPROCESSORS_ONLN);
     if (pairs < 1 || pairs > 10000 || steps < 1 || n < 1 || n > 1024) {
         fprintf(stderr, "usage: probe [PAIRS (1-10000) [MILLIONS of steps (>= 1)]]\n");
         return 2;

@@ -156,7 +156,7 @@ class Probe(unittest.TestCase):
             self.assertLessEqual(line["speedup"], line["max"])
             # The figure itself is the machine's (a busy host moves it either way): only its form.
             self.assertGreater(line["min"], 0.0)
-            self.assertEqual(line["threads"], os.cpu_count())
+            self.assertEqual(line["threads"], len(os.sched_getaffinity(0)))
             bad = subprocess.run([exe, "0"], capture_output=True, text=True)
             self.assertEqual(bad.returncode, 2)
             self.assertIn("usage", bad.stderr)
