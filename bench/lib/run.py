@@ -3,7 +3,7 @@
 run on one machine. See bench/NOTES.md for what each column means; `bench/run --help` for options.
 
 Per case (scene x resolution), in this order: `shadekit bench` with all threads, with 1 thread
-(followed by the machine's own 1→N speed-up: lib/probe.c, arithmetic only, no memory traffic), the
+(followed by the machine's own 1→N speed-ups: lib/probe.c, arithmetic alone and reading memory), the
 llvmpipe peer (lib/llvmpipe_peer.py, one process for the run), the three.js peer
 (lib/threejs-peer.mjs: one Chromium for the run). Every renderer: warm-up frames (at least K and
 at least T ms of them), then timed frames, median reported; a frame is the render plus the
@@ -315,8 +315,13 @@ def build_probe():
     return exe
 
 
+# lib/probe.c's figures, by the key each gets in a one-thread report.
+MACHINE = {"machine_speedup": "speedup", "machine_memory_speedup": "memory_speedup"}
+
+
 def run_probe(probe):
-    """The machine's own 1→N speed-up now (lib/probe.c's median of 15 pairs, ~0.5 s), or None."""
+    """The machine's own 1→N speed-ups now (lib/probe.c's medians of 15 pairs of each kind of
+    work, ~1 s), by their keys in a one-thread report; None without the probe."""
     if probe is None:
         return None
     try:
@@ -325,7 +330,8 @@ def run_probe(probe):
         return None
     if p.returncode != 0:
         return None
-    return json.loads(p.stdout)["speedup"]
+    line = json.loads(p.stdout)
+    return {key: line[k] for key, k in MACHINE.items()}
 
 
 # ---------------------------------------------------------------------------- machine
@@ -442,9 +448,10 @@ def ratio(a, b):
     return a["median_ms"] / b["median_ms"]
 
 
-def machine_speedup(one_thread):
-    """The machine's own 1→N speed-up, taken with the one-thread rounds (None: not measured)."""
-    return one_thread.get("machine_speedup") if one_thread and "error" not in one_thread else None
+def machine_speedup(one_thread, key):
+    """One of the machine's own 1→N speed-ups (`MACHINE`), taken with the one-thread rounds
+    (None: not measured)."""
+    return one_thread.get(key) if one_thread and "error" not in one_thread else None
 
 
 def fmt_ratio(x):
@@ -492,15 +499,17 @@ def tables(res):
     lines = []
     base = res.get("shadekit_baseline_rss_bytes") or 0
     lines.append("| scene | size | triangles | shadekit ms | shadekit 1 thr ms | llvmpipe ms | three.js/SwiftShader ms "
-                 "| llvmpipe ÷ shadekit | by round | swiftshader ÷ shadekit | 1→N speed-up | machine's 1→N |")
-    lines.append("|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|")
+                 "| llvmpipe ÷ shadekit | by round | swiftshader ÷ shadekit | 1→N speed-up | machine's 1→N: arithmetic "
+                 "| memory |")
+    lines.append("|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|")
     for c in res["cases"]:
         sk, sk1, lp, tj = (c.get(k) for k in ["shadekit", "shadekit-1", "llvmpipe", "threejs"])
         tj_cell = "n/a¹" if c["shading"] == "gouraud" and "threejs" in res["settings"]["renderers"] else fmt_ms(tj)
         lines.append(f"| {c['scene']} | {c['width']}×{c['height']} | {fmt_tris(c['triangles'])} | {fmt_ms(sk)} | {fmt_ms(sk1)} "
                      f"| {fmt_ms(lp)} | {tj_cell} | {fmt_ratio(ratio(lp, sk))} | {fmt_range(round_ratios(lp, sk))} "
                      f"| {fmt_ratio(ratio(tj, sk))} "
-                     f"| {fmt_ratio(ratio(sk1, sk))} | {fmt_ratio(machine_speedup(sk1))} |")
+                     f"| {fmt_ratio(ratio(sk1, sk))} "
+                     + "".join(f"| {fmt_ratio(machine_speedup(sk1, key))} " for key in MACHINE) + "|")
     threads = next((c["shadekit"].get("threads") for c in res["cases"] if c.get("shadekit") and "threads" in c["shadekit"]), None)
     lines.append("")
     st = res["settings"]
@@ -512,10 +521,11 @@ def tables(res):
                      f"within each case (one round where a renderer's first took over {LONG_ROUND_S} s of frames); \"by round\": the "
                      "lowest and highest llvmpipe ÷ shadekit of one round's two times (how far the machine moved during the "
                      "case). three.js/SwiftShader: one round.")
-    lines.append("1→N speed-up: shadekit 1 thr ÷ shadekit. machine's 1→N: the speed-up of arithmetic alone on this "
-                 "machine (bench/lib/probe.c: eight independent chains per thread, no memory traffic, N× on N free cores; "
-                 "the median of 15 pairs), timed right after each one-thread round, the median of the rounds' — what the "
-                 "machine gave any program at that moment.")
+    lines.append("1→N speed-up: shadekit 1 thr ÷ shadekit. machine's 1→N: what this machine gave any program at that "
+                 "moment, timed by bench/lib/probe.c right after each one-thread round (the median of the rounds'): the "
+                 "speed-up of arithmetic alone (eight independent chains per thread, no memory traffic) and of reading an "
+                 "8 MiB buffer (each thread its slice), both N× on N free cores with caches of their own; the median of 15 "
+                 "pairs each.")
     lines.append("¹ three.js has no Gouraud shading for MeshPhongMaterial: skipped (shadekit draws the native scene with "
                  "`\"shading\": \"gouraud\"`, llvmpipe lights per vertex).")
     lines.extend(stage_table(res["cases"]))
@@ -704,7 +714,7 @@ def measure(a, argv, exe, t_start, phases, t):
                         rep = shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, a.warmup_ms, threads=1)
                         machine = run_probe(probe)
                         if machine is not None and "error" not in rep:
-                            rep["machine_speedup"] = machine
+                            rep.update(machine)
                         rounds[r].append(rep)
                     elif r == "llvmpipe":
                         png = pictures / f"{name}-llvmpipe.png" if keep else None
@@ -791,8 +801,8 @@ def one_round_is_enough(report):
 def merge_rounds(reports):
     """One renderer's rounds of a case as one report: the median of the rounds' medians (their
     list in `rounds_ms`), the extremes of their frames, the highest peak RSS, each stage's median
-    of the rounds' (`stages_ms`, shadekit's), the median of the rounds' machine speed-ups
-    (`machine_speedup`, shadekit-1's, where every round has one); the rest (set-up times,
+    of the rounds' (`stages_ms`, shadekit's), the median of the rounds' figures of the machine
+    (`MACHINE`, shadekit-1's, where every round has them); the rest (set-up times,
     warm-up frames) from the round whose median is the middle one. An error in any round is the case's result."""
     for r in reports:
         if "error" in r:
@@ -807,12 +817,13 @@ def merge_rounds(reports):
     rss = [r["peak_rss_bytes"] for r in reports if "peak_rss_bytes" in r]
     if rss:
         merged["peak_rss_bytes"] = max(rss)
-    # The probe's figure taken with each round (shadekit-1's): the median of the rounds'.
-    machine = [r["machine_speedup"] for r in reports if "machine_speedup" in r]
-    merged.pop("machine_speedup", None)
-    if machine and len(machine) == len(reports):
-        merged["machine_speedup"] = round(statistics.median(machine), 4)
-        merged["machine_speedup_rounds"] = machine
+    for key in MACHINE:
+        # The probe's figures taken with each round (shadekit-1's): the medians of the rounds'.
+        machine = [r[key] for r in reports if key in r]
+        merged.pop(key, None)
+        if machine and len(machine) == len(reports):
+            merged[key] = round(statistics.median(machine), 4)
+            merged[f"{key}_rounds"] = machine
     stages = [r["stages_ms"] for r in reports if "stages_ms" in r]
     merged.pop("stages_ms", None)
     if len(stages) == len(reports):

@@ -94,12 +94,13 @@ class Rounds(unittest.TestCase):
         self.assertNotIn("stages_ms", run.merge_rounds([frame(1.0, min_ms=1.0, max_ms=1.0, stages_ms=stages(1.0, 0.1)),
                                                         frame(2.0, min_ms=2.0, max_ms=2.0)]))
 
-    def test_the_machines_speed_up_is_the_median_of_the_rounds(self):
-        m = run.merge_rounds([frame(9.0, min_ms=8.0, max_ms=9.5, machine_speedup=2.0),
-                              frame(5.0, min_ms=4.0, max_ms=6.0, machine_speedup=1.7),
-                              frame(6.0, min_ms=5.0, max_ms=7.0, machine_speedup=1.8)])
-        # Not the middle round's (6.0 ms: 1.8) but the median of the three.
+    def test_the_machines_speed_ups_are_the_medians_of_the_rounds(self):
+        m = run.merge_rounds([frame(9.0, min_ms=8.0, max_ms=9.5, machine_speedup=2.0, machine_memory_speedup=1.1),
+                              frame(5.0, min_ms=4.0, max_ms=6.0, machine_speedup=1.7, machine_memory_speedup=1.9),
+                              frame(6.0, min_ms=5.0, max_ms=7.0, machine_speedup=1.8, machine_memory_speedup=2.0)])
+        # Not the middle round's (6.0 ms: 1.8 and 2.0) but each one's median of the three.
         self.assertEqual((m["machine_speedup"], m["machine_speedup_rounds"]), (1.8, [2.0, 1.7, 1.8]))
+        self.assertEqual(m["machine_memory_speedup"], 1.9)
         m = run.merge_rounds([frame(9.0, min_ms=8.0, max_ms=9.5, machine_speedup=1.9),
                               frame(5.0, min_ms=4.0, max_ms=6.0, machine_speedup=1.6)])
         self.assertEqual(m["machine_speedup"], 1.75)
@@ -152,11 +153,13 @@ class Probe(unittest.TestCase):
                            check=True)
             line = json.loads(subprocess.run([exe, "3", "1"], capture_output=True, text=True, check=True).stdout)
             self.assertEqual(line["pairs"], 3)
-            self.assertLessEqual(line["min"], line["speedup"])
-            self.assertLessEqual(line["speedup"], line["max"])
-            # The figure itself is the machine's (a busy host moves it either way): only its form.
-            self.assertGreater(line["min"], 0.0)
             self.assertEqual(line["threads"], len(os.sched_getaffinity(0)))
+            # The figures themselves are the machine's (a busy host moves them either way):
+            # only their form, and that the harness finds what it reads.
+            for k in run.MACHINE.values():
+                self.assertLessEqual(line[f"{k}_min"], line[k])
+                self.assertLessEqual(line[k], line[f"{k}_max"])
+                self.assertGreater(line[f"{k}_min"], 0.0)
             bad = subprocess.run([exe, "0"], capture_output=True, text=True)
             self.assertEqual(bad.returncode, 2)
             self.assertIn("usage", bad.stderr)
@@ -171,7 +174,7 @@ def results():
         "shadekit": frame(5.0, threads=2, peak_rss_bytes=6 * mib, prepare_ms=2.0, rounds_ms=[5.0, 4.0, 6.0],
                           stages_ms={"vertex": 0.02, "setup": 0.05, "vertex_lighting": 0.0, "binning": 0.04,
                                      "tiles": 4.7, "other": 0.01}),
-        "shadekit-1": frame(9.5, machine_speedup=1.97,
+        "shadekit-1": frame(9.5, machine_speedup=1.97, machine_memory_speedup=1.42,
                             stages_ms={"vertex": 0.03, "setup": 0.09, "vertex_lighting": 0.0, "binning": 0.07,
                                        "tiles": 9.2, "other": 0.01}),
         "llvmpipe": frame(15.0, upload_ms=1.0, first_frame_ms=30.0, rounds_ms=[15.0, 14.0, 21.0]),
@@ -207,14 +210,14 @@ class Tables(unittest.TestCase):
     def test_a_case_row_has_each_renderers_time_and_the_ratios_to_shadekit(self):
         timing, memory = self.row("| bunny | 1920×1080 |")
         self.assertEqual(timing, ["bunny", "1920×1080", "3.7 k", "5.00", "9.50", "15.0", "30.0", "3.00×", "3.00–3.50×",
-                                  "6.00×", "1.90×", "1.97×"])
+                                  "6.00×", "1.90×", "1.97×", "1.42×"])
         # Net of the process's own 2 MiB: 4 MiB, within the 5 MiB budget.
         self.assertEqual(memory[5:10], ["6.0 (4.0)", "yes", "2.0", "1.0 + 30.0", "15.0 + 80.0"])
 
     def test_gouraud_has_no_threejs_time_and_an_error_is_reported(self):
         timing, memory = self.row("| bunny-gouraud | 512×512 |")
         self.assertEqual(timing[5:10], ["error", "n/a¹", "—", "—", "—"])
-        self.assertEqual(timing[10:12], ["1.80×", "—"])
+        self.assertEqual(timing[10:13], ["1.80×", "—", "—"])
         # 7 − 2 = 5 MiB net against a 4 MiB budget.
         self.assertEqual(memory[5:7], ["7.0 (5.0)", "**no**"])
         self.assertIn("- bunny-gouraud 512x512 llvmpipe: context lost", self.md)
