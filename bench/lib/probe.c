@@ -55,7 +55,8 @@ static uint64_t *buffer;
 /* `passes` passes over this thread's slice of the buffer, one load per line; the pass number
  * in the sum keeps the compiler from summing the slice once. */
 static double reads(long passes, long thread, long threads) {
-    long lines = BUFFER_BYTES / 8 / LINE_WORDS, first = lines * thread / threads, end = lines * (thread + 1) / threads;
+    long lines = BUFFER_BYTES / 8 / LINE_WORDS;
+    long first = lines * thread / threads, end = lines * (thread + 1) / threads;
     uint64_t s = 0;
     for (long p = 0; p < passes; p++)
         for (long i = first; i < end; i++) s += buffer[i * LINE_WORDS] ^ (uint64_t)p;
@@ -67,8 +68,9 @@ typedef double (*work_fn)(long units, long thread, long threads);
 static atomic_long generation; /* bumped by the main thread to start a round of work */
 static atomic_int done;        /* helpers that finished the current round */
 static atomic_int quit;
-static work_fn work;           /* the current round's work, */
-static long units, threads;    /* its size (each thread's) and how many threads share it */
+static work_fn round_work;     /* the current round's work, */
+static long round_units;       /* its size (each thread's), */
+static long round_threads;     /* and how many threads share it */
 static volatile double sink;
 
 static void *helper(void *arg) {
@@ -79,7 +81,7 @@ static void *helper(void *arg) {
         }
         if (atomic_load(&quit)) return NULL;
         seen = g;
-        sink = work(units, thread, threads);
+        sink = round_work(round_units, thread, round_threads);
         atomic_fetch_add(&done, 1);
     }
 }
@@ -89,17 +91,21 @@ static int cmp(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
-/* The median, lowest and highest speed-up over `pairs` pairs of `fn`'s work on one thread
- * and on all `n`: "NAME": median, "NAME_min", "NAME_max" in JSON. */
-static void pairs_of(const char *name, work_fn fn, long one_thread_units, long per_thread_units, long n, int pairs,
-                     double *speedup, int last) {
+struct figure {
+    double median, min, max;
+};
+
+/* The median, lowest and highest speed-up over `pairs` pairs of `fn`'s work on one thread and
+ * on all `n` (`speedup`: room for `pairs`). */
+static struct figure pairs_of(work_fn fn, long one_thread_units, long per_thread_units, long n, int pairs,
+                              double *speedup) {
     sink = fn(one_thread_units / 4, 0, 1); /* warm up */
     for (int p = 0; p < pairs; p++) {
         double t0 = seconds();
         sink = fn(one_thread_units, 0, 1);
         double one = seconds() - t0;
 
-        work = fn, units = per_thread_units, threads = n;
+        round_work = fn, round_units = per_thread_units, round_threads = n;
         atomic_store(&done, 0);
         t0 = seconds();
         atomic_fetch_add(&generation, 1);
@@ -110,8 +116,7 @@ static void pairs_of(const char *name, work_fn fn, long one_thread_units, long p
     }
     qsort(speedup, (size_t)pairs, sizeof *speedup, cmp);
     double median = pairs % 2 ? speedup[pairs / 2] : (speedup[pairs / 2 - 1] + speedup[pairs / 2]) / 2;
-    printf("\"%s\": %.4f, \"%s_min\": %.4f, \"%s_max\": %.4f%s", name, median, name, speedup[0], name,
-           speedup[pairs - 1], last ? "}\n" : ", ");
+    return (struct figure){median, speedup[0], speedup[pairs - 1]};
 }
 
 int main(int argc, char **argv) {
@@ -119,7 +124,8 @@ int main(int argc, char **argv) {
     long scale = argc > 2 ? atol(argv[2]) : 5;
     /* The CPUs this process may run on (as shadekit's thread pool counts them). */
     cpu_set_t allowed;
-    long n = sched_getaffinity(0, sizeof allowed, &allowed) == 0 ? CPU_COUNT(&allowed) : sysconf(_SC_NPROCESSORS_ONLN);
+    long n = sched_getaffinity(0, sizeof allowed, &allowed) == 0 ? CPU_COUNT(&allowed)
+                                                                  : sysconf(_SC_NPROCESSORS_ONLN);
     if (pairs < 1 || pairs > 10000 || scale < 1 || scale > 1000 || n < 1 || n > 1024) {
         fprintf(stderr, "usage: probe [PAIRS (1-10000) [SCALE (1-1000)]]\n");
         return 2;
@@ -134,12 +140,14 @@ int main(int argc, char **argv) {
             fprintf(stderr, "probe: cannot start thread %ld\n", t);
             return 1;
         }
-    printf("{\"threads\": %ld, \"pairs\": %d, ", n, pairs);
     long steps = scale * 1000000L, passes = scale * 12;
-    pairs_of("speedup", chains, steps, steps / n, n, pairs, speedup, 0);
+    struct figure arithmetic = pairs_of(chains, steps, steps / n, n, pairs, speedup);
     /* Every thread makes all the passes over its slice: the same lines read as on one thread. */
-    pairs_of("memory_speedup", reads, passes, passes, n, pairs, speedup, 1);
+    struct figure memory = pairs_of(reads, passes, passes, n, pairs, speedup);
     atomic_store(&quit, 1);
     for (long t = 1; t < n; t++) pthread_join(pool[t], NULL);
+    printf("{\"threads\": %ld, \"pairs\": %d, \"speedup\": %.4f, \"speedup_min\": %.4f, \"speedup_max\": %.4f, "
+           "\"memory_speedup\": %.4f, \"memory_speedup_min\": %.4f, \"memory_speedup_max\": %.4f}\n",
+           n, pairs, arithmetic.median, arithmetic.min, arithmetic.max, memory.median, memory.min, memory.max);
     return 0;
 }

@@ -3,8 +3,8 @@
 run on one machine. See bench/NOTES.md for what each column means; `bench/run --help` for options.
 
 Per case (scene x resolution), in this order: `shadekit bench` with all threads, with 1 thread
-(followed by the machine's own 1→N speed-ups: lib/probe.c, arithmetic alone and reading memory), the
-llvmpipe peer (lib/llvmpipe_peer.py, one process for the run), the three.js peer
+(followed by the machine's own 1→N speed-ups: lib/probe.c, arithmetic alone and reading
+memory), the llvmpipe peer (lib/llvmpipe_peer.py, one process for the run), the three.js peer
 (lib/threejs-peer.mjs: one Chromium for the run). Every renderer: warm-up frames (at least K and
 at least T ms of them), then timed frames, median reported; a frame is the render plus the
 read-back of the 8-bit image to memory; scene load/upload/first-frame times are reported apart.
@@ -299,10 +299,15 @@ def shadekit_bench_rss(exe, scene_file, camera, w, h, frames, warmup, warmup_ms,
 PROBE_SOURCE = BENCH / "lib" / "probe.c"
 
 
+def c_compiler():
+    """$CC, else cc or gcc on the PATH (None: none)."""
+    return os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
+
+
 def build_probe():
     """lib/probe.c compiled into bench/out/ (None, with a message, where no C compiler works:
-    the run goes on without the machine's 1→N column)."""
-    cc = os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
+    the run goes on without the machine's 1→N columns)."""
+    cc = c_compiler()
     exe = OUT / "probe"
     if not cc:
         log("no C compiler (cc, gcc or $CC): the machine's own 1→N speed-up is not measured")
@@ -802,8 +807,9 @@ def merge_rounds(reports):
     """One renderer's rounds of a case as one report: the median of the rounds' medians (their
     list in `rounds_ms`), the extremes of their frames, the highest peak RSS, each stage's median
     of the rounds' (`stages_ms`, shadekit's), the median of the rounds' figures of the machine
-    (`MACHINE`, shadekit-1's, where every round has them); the rest (set-up times,
-    warm-up frames) from the round whose median is the middle one. An error in any round is the case's result."""
+    (`MACHINE`, shadekit-1's, where every round has them); the rest (set-up times, warm-up
+    frames) from the round whose median is the middle one. An error in any round is the case's
+    result."""
     for r in reports:
         if "error" in r:
             return r

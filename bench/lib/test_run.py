@@ -98,7 +98,8 @@ class Rounds(unittest.TestCase):
         m = run.merge_rounds([frame(9.0, min_ms=8.0, max_ms=9.5, machine_speedup=2.0, machine_memory_speedup=1.1),
                               frame(5.0, min_ms=4.0, max_ms=6.0, machine_speedup=1.7, machine_memory_speedup=1.9),
                               frame(6.0, min_ms=5.0, max_ms=7.0, machine_speedup=1.8, machine_memory_speedup=2.0)])
-        # Not the middle round's (6.0 ms: 1.8 and 2.0) but each one's median of the three.
+        # Each one's median of the three: the memory figure's (1.9) is not the middle round's
+        # (6.0 ms: 2.0), and the arithmetic one keeps its three rounds.
         self.assertEqual((m["machine_speedup"], m["machine_speedup_rounds"]), (1.8, [2.0, 1.7, 1.8]))
         self.assertEqual(m["machine_memory_speedup"], 1.9)
         m = run.merge_rounds([frame(9.0, min_ms=8.0, max_ms=9.5, machine_speedup=1.9),
@@ -140,11 +141,10 @@ class Probe(unittest.TestCase):
     def test_the_probe_builds_and_reports_the_median_of_its_pairs(self):
         import json
         import os
-        import shutil
         import subprocess
         import tempfile
 
-        cc = shutil.which("cc") or shutil.which("gcc")
+        cc = run.c_compiler()
         if cc is None:
             self.skipTest("no C compiler")
         with tempfile.TemporaryDirectory() as d:

@@ -833,9 +833,9 @@ const CHUNK_STEPS: [f32; QUEUE_CHUNK] = {
 /// Up to [`BATCH`] pixels waiting for their lighting, as lanes.
 ///
 /// Pixels come in as row runs ([`LitBatch::queue_run`]), whose lanes get their coordinates;
-/// then one gather ([`Prepared::gather`]) interpolates all
-/// the lanes queued since the last, which belong to one triangle: a triangle's runs of a tile
-/// are queued together, so the interpolation fills whole vectors even where the runs are short.
+/// then one gather ([`Prepared::gather`]) interpolates all the lanes queued since the last,
+/// which belong to one triangle: a triangle's runs of a tile are queued together, so the
+/// interpolation fills whole vectors even where the runs are short.
 pub struct LitBatch {
     pub kind: BatchKind,
     pub lanes: Lanes<BATCH>,
