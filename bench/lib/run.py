@@ -2,10 +2,9 @@
 """bench/run: shadekit against Mesa llvmpipe and three.js r187 on SwiftShader, side by side, in one
 run on one machine. See bench/NOTES.md for what each column means; `bench/run --help` for options.
 
-Per case (scene x resolution), in this order: `shadekit bench` with all threads; `shadekit bench`
-with 1 thread, paired frame by frame with a renderer on all threads in the same process (the
-1→N speed-up), followed by the machine's own 1→N speed-ups (lib/probe.c, arithmetic alone and
-reading memory); the llvmpipe peer (lib/llvmpipe_peer.py, one process for the run), the three.js peer
+Per case (scene x resolution), in this order: `shadekit bench` with all threads, with 1 thread
+(followed by the machine's own 1→N speed-ups: lib/probe.c, arithmetic alone and reading
+memory), the llvmpipe peer (lib/llvmpipe_peer.py, one process for the run), the three.js peer
 (lib/threejs-peer.mjs: one Chromium for the run). Every renderer: warm-up frames (at least K and
 at least T ms of them), then timed frames, median reported; a frame is the render plus the
 read-back of the 8-bit image to memory; scene load/upload/first-frame times are reported apart.
@@ -262,10 +261,8 @@ class LinePeer:
                 self.proc.wait()
 
 
-def shadekit_bench_rss(exe, scene_file, camera, w, h, frames, warmup, warmup_ms, threads=None, png=None,
-                       versus_threads=None):
-    """`shadekit bench` under GNU time, for the process's own peak RSS; with `versus_threads`,
-    its frames paired with those of a renderer on that many threads (`versus` in the report).
+def shadekit_bench_rss(exe, scene_file, camera, w, h, frames, warmup, warmup_ms, threads=None, png=None):
+    """`shadekit bench` under GNU time, for the process's own peak RSS.
 
     Not wait4 from here: Python starts children with vfork, and Linux carries the parent's
     high-water RSS into the child's ru_maxrss across exec, so every child would report at least
@@ -276,8 +273,6 @@ def shadekit_bench_rss(exe, scene_file, camera, w, h, frames, warmup, warmup_ms,
         cmd += ["--camera", camera]
     if threads:
         cmd += ["--threads", str(threads)]
-    if versus_threads:
-        cmd += ["--versus-threads", str(versus_threads)]
     if png:
         cmd += ["-o", str(png)]
     rss_file = OUT / ".shadekit-rss"
@@ -327,9 +322,6 @@ def build_probe():
 
 # lib/probe.c's figures, by the key each gets in a one-thread report.
 MACHINE = {"machine_speedup": "speedup", "machine_memory_speedup": "memory_speedup"}
-# A one-thread report's own 1→N speed-up: the median over its pairs of a one-thread frame ÷ an
-# N-thread one (`shadekit bench --versus-threads`).
-PAIRED = "paired_speedup"
 
 
 def run_probe(probe):
@@ -461,14 +453,6 @@ def ratio(a, b):
     return a["median_ms"] / b["median_ms"]
 
 
-def speedup(one_thread, all_threads):
-    """shadekit's 1→N speed-up: the one-thread report's paired figure (`PAIRED`), else the
-    one-thread time over the all-threads one (None: not measured)."""
-    if one_thread and "error" not in one_thread and PAIRED in one_thread:
-        return one_thread[PAIRED]
-    return ratio(one_thread, all_threads)
-
-
 def machine_speedup(one_thread, key):
     """One of the machine's own 1→N speed-ups (`MACHINE`), taken with the one-thread rounds
     (None: not measured)."""
@@ -529,7 +513,7 @@ def tables(res):
         lines.append(f"| {c['scene']} | {c['width']}×{c['height']} | {fmt_tris(c['triangles'])} | {fmt_ms(sk)} | {fmt_ms(sk1)} "
                      f"| {fmt_ms(lp)} | {tj_cell} | {fmt_ratio(ratio(lp, sk))} | {fmt_range(round_ratios(lp, sk))} "
                      f"| {fmt_ratio(ratio(tj, sk))} "
-                     f"| {fmt_ratio(speedup(sk1, sk))} "
+                     f"| {fmt_ratio(ratio(sk1, sk))} "
                      + "".join(f"| {fmt_ratio(machine_speedup(sk1, key))} " for key in MACHINE) + "|")
     threads = next((c["shadekit"].get("threads") for c in res["cases"] if c.get("shadekit") and "threads" in c["shadekit"]), None)
     lines.append("")
@@ -542,10 +526,7 @@ def tables(res):
                      f"within each case (one round where a renderer's first took over {LONG_ROUND_S} s of frames); \"by round\": the "
                      "lowest and highest llvmpipe ÷ shadekit of one round's two times (how far the machine moved during the "
                      "case). three.js/SwiftShader: one round.")
-    lines.append(f"1→N speed-up: the median over {st['frames']} pairs of a one-thread frame ÷ an N-thread frame of the same scene, "
-                 "rendered in turns in one process (`shadekit bench --threads 1 --versus-threads N`: two frames a turn, "
-                 "the second timed), the median of the rounds'; shadekit 1 thr: those one-thread frames. "
-                 "machine's 1→N: what this machine gave any program at that "
+    lines.append("1→N speed-up: shadekit 1 thr ÷ shadekit. machine's 1→N: what this machine gave any program at that "
                  "moment, timed by bench/lib/probe.c right after each one-thread round (the median of the rounds'): the "
                  "speed-up of arithmetic alone (eight independent chains per thread, no memory traffic) and of reading an "
                  "8 MiB buffer (each thread its slice), both N× on N free cores with caches of their own; the median of 15 "
@@ -735,9 +716,7 @@ def measure(a, argv, exe, t_start, phases, t):
                             shadekit_bench_rss(exe, sk_file, sk_cam, w, h, 1, 0, 0, png=png)
                             pngs["shadekit"] = png
                     elif r == "shadekit-1":
-                        all_threads = threads_of(rounds.get("shadekit"))
-                        rep = paired_report(shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup,
-                                                               a.warmup_ms, threads=1, versus_threads=all_threads))
+                        rep = shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, a.warmup_ms, threads=1)
                         machine = run_probe(probe)
                         if machine is not None and "error" not in rep:
                             rep.update(machine)
@@ -817,45 +796,18 @@ def measure_threejs(peer, scene, camera, w, h, a, want_png, png):
 def one_round_is_enough(report):
     """Whether a renderer's first round of a case spent so long in its frames that they already
     span the machine's drift (an error is not retried either): the 4K overdraw case's llvmpipe
-    frames take seconds each, and two more rounds of them would add ten minutes to a run. A
-    paired report's frames count both renderers' (two frames a turn, one turn each per pair)."""
+    frames take seconds each, and two more rounds of them would add ten minutes to a run."""
     if "error" in report:
         return True
     frames = report.get("frames", 0) + report.get("warmup_frames", 0)
-    spent = report["median_ms"] * frames
-    if PAIRED in report:
-        spent = (report["median_ms"] + report["paired_ms"]) * (2 * report.get("frames", 0) + report.get("warmup_frames", 0))
-    return spent / 1000 > LONG_ROUND_S
-
-
-def threads_of(reports):
-    """The thread count of the all-threads shadekit rounds so far (`threads` in their reports),
-    else the CPUs this process may run on: the renderer the one-thread frames are paired with."""
-    for r in reports or []:
-        if "threads" in r:
-            return r["threads"]
-    return len(os.sched_getaffinity(0))
-
-
-def paired_report(report):
-    """A `shadekit bench --versus-threads` report with the pairs' figures as keys of its own:
-    `paired_speedup` (the median over the pairs of the one-thread frame ÷ the N-thread frame),
-    `paired_ms` (the N-thread frames' median) and `paired_same_image`."""
-    versus = report.pop("versus", None)
-    if "error" in report or not versus:
-        return report
-    report[PAIRED] = versus["ratio"]
-    report["paired_ms"] = versus["median_ms"]
-    report["paired_same_image"] = versus["same_image"]
-    return report
+    return report["median_ms"] * frames / 1000 > LONG_ROUND_S
 
 
 def merge_rounds(reports):
     """One renderer's rounds of a case as one report: the median of the rounds' medians (their
     list in `rounds_ms`), the extremes of their frames, the highest peak RSS, each stage's median
     of the rounds' (`stages_ms`, shadekit's), the median of the rounds' figures of the machine
-    and of their paired speed-ups (`MACHINE`, `PAIRED`: shadekit-1's, where every round has
-    them), whether every round's paired frames were the same image; the rest (set-up times, warm-up
+    (`MACHINE`, shadekit-1's, where every round has them); the rest (set-up times, warm-up
     frames) from the round whose median is the middle one. An error in any round is the case's
     result."""
     for r in reports:
@@ -871,17 +823,13 @@ def merge_rounds(reports):
     rss = [r["peak_rss_bytes"] for r in reports if "peak_rss_bytes" in r]
     if rss:
         merged["peak_rss_bytes"] = max(rss)
-    for key in [*MACHINE, PAIRED]:
-        # The probe's figures taken with each round, and the paired speed-up (shadekit-1's):
-        # the medians of the rounds'.
+    for key in MACHINE:
+        # The probe's figures taken with each round (shadekit-1's): the medians of the rounds'.
         machine = [r[key] for r in reports if key in r]
         merged.pop(key, None)
         if machine and len(machine) == len(reports):
             merged[key] = round(statistics.median(machine), 4)
             merged[f"{key}_rounds"] = machine
-    same = [r["paired_same_image"] for r in reports if "paired_same_image" in r]
-    if same:
-        merged["paired_same_image"] = all(same)
     stages = [r["stages_ms"] for r in reports if "stages_ms" in r]
     merged.pop("stages_ms", None)
     if len(stages) == len(reports):
@@ -899,11 +847,7 @@ def round_ratios(peer, shadekit):
 
 
 def check_case(case, notes):
-    """Cross-checks: every renderer drew the scene's triangle count; shadekit's one-thread and
-    N-thread frames were the same image."""
-    one = case.get("shadekit-1")
-    if one and one.get("paired_same_image") is False:
-        notes.append(f"{case['scene']} {case['width']}x{case['height']}: shadekit's one-thread and N-thread frames differ")
+    """Cross-checks: every renderer drew the scene's triangle count."""
     for r in ["shadekit", "threejs"]:
         x = case.get(r)
         if x and "error" not in x and x.get("triangles") not in (None, case["triangles"]):

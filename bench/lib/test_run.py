@@ -110,44 +110,6 @@ class Rounds(unittest.TestCase):
                               frame(5.0, min_ms=4.0, max_ms=6.0, machine_speedup=2.0)])
         self.assertNotIn("machine_speedup", m)
 
-    def test_the_paired_speed_up_is_the_median_of_the_rounds_and_one_differing_image_is_kept(self):
-        m = run.merge_rounds([frame(9.0, min_ms=8.0, max_ms=9.5, paired_speedup=1.95, paired_same_image=True),
-                              frame(5.0, min_ms=4.0, max_ms=6.0, paired_speedup=1.70, paired_same_image=False),
-                              frame(6.0, min_ms=5.0, max_ms=7.0, paired_speedup=2.05, paired_same_image=True)])
-        # Not the middle round's (6.0 ms: 2.05).
-        self.assertEqual((m["paired_speedup"], m["paired_speedup_rounds"]), (1.95, [1.95, 1.70, 2.05]))
-        # The middle round's images agreed, another round's did not: the case's did not.
-        self.assertIs(m["paired_same_image"], False)
-        notes = []
-        run.check_case({"scene": "bunny", "width": 64, "height": 32, "triangles": 1, "shadekit-1": m}, notes)
-        self.assertEqual(notes, ["bunny 64x32: shadekit's one-thread and N-thread frames differ"])
-        notes = []
-        run.check_case({"scene": "bunny", "width": 64, "height": 32, "triangles": 1,
-                        "shadekit-1": run.merge_rounds([frame(9.0, min_ms=8.0, max_ms=9.5, paired_same_image=True)])},
-                       notes)
-        self.assertEqual(notes, [])
-
-    def test_a_paired_report_has_the_pairs_figures_as_its_own_keys(self):
-        report = frame(9.0, frames=20, warmup_frames=3,
-                       versus={"threads": 2, "pairs": 20, "median_ms": 5.0, "ratio": 1.9, "same_image": True})
-        r = run.paired_report(report)
-        self.assertEqual((r["paired_speedup"], r["paired_ms"], r["paired_same_image"]), (1.9, 5.0, True))
-        self.assertNotIn("versus", r)
-        # An error, or a binary without --versus-threads' object, passes as it is.
-        self.assertEqual(run.paired_report({"error": "exit 2"}), {"error": "exit 2"})
-        self.assertNotIn("paired_speedup", run.paired_report(frame(9.0)))
-        # The paired frames' time counts both renderers' frames, two a turn: (900 + 400) ms ×
-        # (2 × 10 + 3) frames = 29.9 s is under LONG_ROUND_S; 10 ms more (30.1 s) is over.
-        self.assertFalse(run.one_round_is_enough(frame(900.0, frames=10, warmup_frames=3, paired_speedup=2.0,
-                                                       paired_ms=400.0)))
-        self.assertTrue(run.one_round_is_enough(frame(910.0, frames=10, warmup_frames=3, paired_speedup=2.0,
-                                                      paired_ms=400.0)))
-
-    def test_the_one_thread_frames_are_paired_with_the_all_threads_rounds_thread_count(self):
-        self.assertEqual(run.threads_of([{"error": "x"}, frame(1.0, threads=7)]), 7)
-        import os
-        self.assertEqual(run.threads_of(None), len(os.sched_getaffinity(0)))
-
     def test_an_even_number_of_rounds_averages_the_middle_two(self):
         m = run.merge_rounds([frame(4.0, min_ms=3.0, max_ms=5.0), frame(2.0, min_ms=1.0, max_ms=2.5)])
         self.assertEqual(m["median_ms"], 3.0)
@@ -212,7 +174,7 @@ def results():
         "shadekit": frame(5.0, threads=2, peak_rss_bytes=6 * mib, prepare_ms=2.0, rounds_ms=[5.0, 4.0, 6.0],
                           stages_ms={"vertex": 0.02, "setup": 0.05, "vertex_lighting": 0.0, "binning": 0.04,
                                      "tiles": 4.7, "other": 0.01}),
-        "shadekit-1": frame(9.5, machine_speedup=1.97, machine_memory_speedup=1.42, paired_speedup=1.93,
+        "shadekit-1": frame(9.5, machine_speedup=1.97, machine_memory_speedup=1.42,
                             stages_ms={"vertex": 0.03, "setup": 0.09, "vertex_lighting": 0.0, "binning": 0.07,
                                        "tiles": 9.2, "other": 0.01}),
         "llvmpipe": frame(15.0, upload_ms=1.0, first_frame_ms=30.0, rounds_ms=[15.0, 14.0, 21.0]),
@@ -248,14 +210,13 @@ class Tables(unittest.TestCase):
     def test_a_case_row_has_each_renderers_time_and_the_ratios_to_shadekit(self):
         timing, memory = self.row("| bunny | 1920×1080 |")
         self.assertEqual(timing, ["bunny", "1920×1080", "3.7 k", "5.00", "9.50", "15.0", "30.0", "3.00×", "3.00–3.50×",
-                                  "6.00×", "1.93×", "1.97×", "1.42×"])
+                                  "6.00×", "1.90×", "1.97×", "1.42×"])
         # Net of the process's own 2 MiB: 4 MiB, within the 5 MiB budget.
         self.assertEqual(memory[5:10], ["6.0 (4.0)", "yes", "2.0", "1.0 + 30.0", "15.0 + 80.0"])
 
     def test_gouraud_has_no_threejs_time_and_an_error_is_reported(self):
         timing, memory = self.row("| bunny-gouraud | 512×512 |")
         self.assertEqual(timing[5:10], ["error", "n/a¹", "—", "—", "—"])
-        # No paired figure (results of a binary without --versus-threads): 1 thr ÷ all threads.
         self.assertEqual(timing[10:13], ["1.80×", "—", "—"])
         # 7 − 2 = 5 MiB net against a 4 MiB budget.
         self.assertEqual(memory[5:7], ["7.0 (5.0)", "**no**"])

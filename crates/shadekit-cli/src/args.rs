@@ -55,11 +55,6 @@ pub struct BenchArgs {
     /// Needs a build with `--features ab`.
     #[arg(long)]
     pub ab: bool,
-    /// Also render the scene on a second renderer with this many threads, in turns with the
-    /// first (two frames a turn, the second timed), and report the median over the pairs of
-    /// this renderer's frame ÷ the other's: a thread count's speed-up within the same seconds.
-    #[arg(long, value_parser = parse_threads, conflicts_with = "ab")]
-    pub versus_threads: Option<usize>,
 }
 
 #[derive(Args)]

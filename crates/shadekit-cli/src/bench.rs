@@ -13,15 +13,6 @@
 //! of the code under test (`shadekit::ab`), A first, warm-up frames included, and the line gets
 //! an `"ab"` object: the median A and B frames and the median over consecutive pairs of B's
 //! frame ÷ A's — the measure of a change that holds on a machine whose speed drifts.
-//!
-//! With `--versus-threads M` a second renderer of the same scene on M threads renders in turns
-//! with the first, and the line gets a `"versus"` object: its frames' figures and the median
-//! over the pairs of the first renderer's frame ÷ the second's — the speed-up from one thread
-//! count to another within the same seconds of the machine, where two processes run one after
-//! the other each see a machine of their own. A turn is two frames and only the second is
-//! timed: a pool's threads fall asleep while the other pool renders, and on a VM a sleeping
-//! worker took 1.5–8 ms to start on the next frame (bench/NOTES.md), which a steady stream of
-//! frames never pays.
 
 use crate::args::BenchArgs;
 use crate::{load_scene, Failure};
@@ -47,15 +38,6 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         other => Failure::BadInput(format!("{}: {other}", args.input.display())),
     })?;
     let prepare_ms = ms(start.elapsed());
-    let mut versus = match args.versus_threads {
-        Some(threads) => {
-            let options =
-                RenderOptions { size: args.size, threads: Some(threads), time_stages: true, ..Default::default() };
-            let renderer = Renderer::new(&scene, options).map_err(|e| Failure::Other(e.into()))?;
-            Some(Versus { renderer, threads, frame: Default::default(), timed: Timed::default() })
-        }
-        None => None,
-    };
     let mut frame = shadekit::image::Frame::default();
     let warm_start = Instant::now();
     let mut warmup_frames = 0u64;
@@ -71,9 +53,6 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     };
     while warmup_frames < args.warmup.into() || warm_start.elapsed() < warm_for {
         render(&mut frame);
-        if let Some(v) = &mut versus {
-            v.renderer.render_into(&mut v.frame);
-        }
         warmup_frames += 1;
     }
     // The timed frames start with an A frame.
@@ -81,31 +60,19 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         render(&mut frame);
         warmup_frames += 1;
     }
-    let mut timed = Timed::default();
-    for k in 0..args.frames {
-        match &mut versus {
-            None => timed.frame(|| render(&mut frame), &renderer),
-            Some(v) => {
-                // A turn each, in alternating order, so that neither renderer always follows
-                // the other.
-                let mut own_turn = || {
-                    render(&mut frame);
-                    timed.frame(|| render(&mut frame), &renderer);
-                };
-                if k % 2 == 0 {
-                    own_turn();
-                    v.turn();
-                } else {
-                    v.turn();
-                    own_turn();
-                }
-            }
-        }
+    let mut times = Vec::with_capacity(args.frames as usize);
+    let mut stages = Vec::with_capacity(args.frames as usize);
+    for _ in 0..args.frames {
+        let t = Instant::now();
+        render(&mut frame);
+        times.push(ms(t.elapsed()));
+        std::hint::black_box(&frame);
+        stages.push(renderer.stage_times());
     }
     shadekit::ab::set_b(false);
-    let ab = args.ab.then(|| ab_summary(&timed.times));
-    let versus = versus.map(|v| v.summary(&timed, &frame));
-    let (min, median, max) = timed.spread();
+    let ab = args.ab.then(|| ab_summary(&times));
+    let (min, max) = times.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &t| (lo.min(t), hi.max(t)));
+    let median = median(times).expect("at least one timed frame");
     let mut triangles = 0u64;
     scene.visit(|node, _| {
         if let Some(mesh) = node.geometry.and_then(|g| scene.geometries.get(g)) {
@@ -124,87 +91,16 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         "min_ms": round3(min),
         "max_ms": round3(max),
         "prepare_ms": round3(prepare_ms),
-        "stages_ms": stage_medians(&timed.stages),
+        "stages_ms": stage_medians(&stages),
     });
     if let Some(ab) = ab {
         line["ab"] = ab;
-    }
-    if let Some(versus) = versus {
-        line["versus"] = versus;
     }
     println!("{line}");
     if let Some(path) = &args.output {
         frame.write_png(path).map_err(|e| Failure::Other(e.into()))?;
     }
     Ok(())
-}
-
-/// Timed frames: each one's time and where it went.
-#[derive(Default)]
-struct Timed {
-    times: Vec<f64>,
-    stages: Vec<StageTimes>,
-}
-
-impl Timed {
-    /// Times one frame rendered by `render` on `renderer`.
-    fn frame(&mut self, render: impl FnOnce(), renderer: &Renderer) {
-        let t = Instant::now();
-        render();
-        self.times.push(ms(t.elapsed()));
-        self.stages.push(renderer.stage_times());
-    }
-
-    /// The fastest, the median and the slowest frame.
-    fn spread(&self) -> (f64, f64, f64) {
-        let (min, max) =
-            self.times.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &t| (lo.min(t), hi.max(t)));
-        (min, median(self.times.clone()).expect("at least one timed frame"), max)
-    }
-}
-
-/// The second renderer of `--versus-threads`, with its own frame and timed frames.
-struct Versus<'s> {
-    renderer: Renderer<'s>,
-    threads: usize,
-    frame: shadekit::image::Frame,
-    timed: Timed,
-}
-
-impl Versus<'_> {
-    /// Its turn: a frame that wakes its threads, then a timed one.
-    fn turn(&mut self) {
-        self.renderer.render_into(&mut self.frame);
-        let (renderer, frame) = (&self.renderer, &mut self.frame);
-        self.timed.frame(|| renderer.render_into(std::hint::black_box(frame)), renderer);
-    }
-
-    /// The `"versus"` object: this renderer's figures, the median over the pairs of the first
-    /// renderer's frame ÷ this one's (`own`: the first renderer's timed frames, pair by pair),
-    /// and whether the two rendered the same image.
-    fn summary(&self, own: &Timed, own_frame: &shadekit::image::Frame) -> serde_json::Value {
-        let (min, median_ms, max) = self.timed.spread();
-        let ratios = pair_ratios(&own.times, &self.timed.times);
-        let (lo, hi) = ratios.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &r| (lo.min(r), hi.max(r)));
-        let ratio4 = |r: f64| (r * 10_000.0).round() / 10_000.0;
-        serde_json::json!({
-            "threads": self.threads,
-            "pairs": ratios.len(),
-            "median_ms": round3(median_ms),
-            "min_ms": round3(min),
-            "max_ms": round3(max),
-            "stages_ms": stage_medians(&self.timed.stages),
-            "ratio": median(ratios).map(ratio4),
-            "ratio_min": ratio4(lo),
-            "ratio_max": ratio4(hi),
-            "same_image": own_frame.color == self.frame.color,
-        })
-    }
-}
-
-/// Each pair's first time ÷ its second.
-fn pair_ratios(first: &[f64], second: &[f64]) -> Vec<f64> {
-    first.iter().zip(second).map(|(a, b)| a / b).collect()
 }
 
 /// The `--ab` figures of timed frames that alternate A, B, A, B, …: each version's median

@@ -169,41 +169,6 @@ fn bench_ab_needs_the_feature_and_reports_pairs_of_frames() {
     }
 }
 
-/// `bench --versus-threads`: a second renderer on another thread count, in turns with the
-/// first; the line has its figures, the median ratio over the pairs, and whether the two
-/// thread counts gave the same image (they must). Not with `--ab` (usage error, exit 2).
-#[test]
-fn bench_versus_threads_pairs_the_frames_of_two_thread_counts() {
-    let dir = scratch("bench-versus");
-    let scene = dir.join("scene.json");
-    fs::write(&scene, GOOD).unwrap();
-    let args =
-        ["bench", scene.to_str().unwrap(), "--size", "48x32", "--frames", "5", "--warmup", "1", "--threads", "1"];
-    let out = shadekit(&[&args[..], &["--versus-threads", "2"]].concat());
-    assert!(out.status.success(), "{}", stderr(&out));
-    let line: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON line");
-    let versus = &line["versus"];
-    assert_eq!((line["threads"].as_u64(), versus["threads"].as_u64()), (Some(1), Some(2)), "{line}");
-    assert_eq!(versus["pairs"], 5, "{line}");
-    assert_eq!(versus["same_image"], true, "{line}");
-    let (lo, ratio, hi) = (
-        versus["ratio_min"].as_f64().unwrap(),
-        versus["ratio"].as_f64().unwrap(),
-        versus["ratio_max"].as_f64().unwrap(),
-    );
-    assert!(0.0 < lo && lo <= ratio && ratio <= hi && hi.is_finite(), "{line}");
-    let (min, median, max) =
-        (versus["min_ms"].as_f64().unwrap(), versus["median_ms"].as_f64().unwrap(), versus["max_ms"].as_f64().unwrap());
-    assert!(0.0 <= min && min <= median && median <= max, "{line}");
-    assert!(versus["stages_ms"]["tiles"].as_f64().unwrap() > 0.0, "{line}");
-    // Without the option, no such object.
-    let plain = shadekit(&args);
-    let line: serde_json::Value = serde_json::from_slice(&plain.stdout).expect("one JSON line");
-    assert!(line.get("versus").is_none(), "{line}");
-    let both = shadekit(&[&args[..], &["--versus-threads", "2", "--ab"]].concat());
-    assert_eq!(both.status.code(), Some(2), "{}", stderr(&both));
-}
-
 #[test]
 fn info_lists_objects_triangles_lights_materials() {
     let o = shadekit(&["info", repo().join("examples/scenes/shading-modes.json").to_str().unwrap()]);
