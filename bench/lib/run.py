@@ -17,6 +17,8 @@ machine's speed drifts over seconds (bench/NOTES.md), and rounds taken in turn g
 and llvmpipe times of a case the same drift. A renderer whose first round of a case took over
 LONG_ROUND_S seconds is not timed again: its frames already span the drift. three.js/SwiftShader
 is measured once per case (its frames take up to seconds, and its ratio is far from the target).
+Every round, of every renderer, is taken again (at most RETAKES times) when the hypervisor stole
+more than STEAL_LIMIT of the CPUs' time during it (take_round, /proc/stat's steal).
 """
 
 import argparse
@@ -339,6 +341,62 @@ def run_probe(probe):
     return {key: line[k] for key, k in MACHINE.items()}
 
 
+# ---------------------------------------------------------------------------- the host's steal
+
+# A round during which the hypervisor gave more than this share of the CPUs' time to something
+# else is taken again (take_round): on this VM such rounds are the slow spells, a two-thread
+# frame then running at one thread's speed (bench/NOTES.md).
+STEAL_LIMIT = 0.10
+RETAKES = 2  # extra attempts at most; then the least-stolen one is kept
+
+
+def cpu_ticks(stat="/proc/stat"):
+    """The machine's CPU time so far in clock ticks, from the first line of /proc/stat: (stolen,
+    total). "steal", its eighth field, is the time the hypervisor ran something else while a vCPU
+    had work; guest time is already in "user", so the total is the first eight fields' sum.
+    None where there is no such file or field (not Linux, or too old a kernel)."""
+    try:
+        with open(stat) as f:
+            fields = f.readline().split()
+    except OSError:
+        return None
+    if len(fields) < 9 or fields[0] != "cpu":
+        return None
+    ticks = [int(x) for x in fields[1:9]]
+    return ticks[7], sum(ticks)
+
+
+def steal_share(before, after):
+    """The share of the CPUs' time stolen between two `cpu_ticks` readings (None without both,
+    or when no tick passed)."""
+    if before is None or after is None:
+        return None
+    stolen, total = after[0] - before[0], after[1] - before[1]
+    return stolen / total if total > 0 else None
+
+
+def take_round(take, ticks=cpu_ticks):
+    """One round of a renderer, `take()`, with the share of the CPUs' time the host stole during
+    it as `host_steal`. A round stolen from more than STEAL_LIMIT is taken again, at most RETAKES
+    times (not one whose frames took over LONG_ROUND_S: they span the spell, and would take
+    minutes again), and the least-stolen attempt is kept, with the number of extra attempts as
+    `retaken`. Without the host's figures, or on an error, the first attempt is the round."""
+    attempts = []
+    for _ in range(1 + RETAKES):
+        before = ticks()
+        rep = take()
+        share = steal_share(before, ticks())
+        if "error" in rep or share is None:
+            return rep
+        rep["host_steal"] = round(share, 4)
+        attempts.append(rep)
+        if share <= STEAL_LIMIT or one_round_is_enough(rep):
+            break
+    kept = min(attempts, key=lambda r: r["host_steal"])
+    kept["retaken"] = len(attempts) - 1
+    return kept
+
+
 # ---------------------------------------------------------------------------- machine
 
 
@@ -463,6 +521,18 @@ def fmt_ratio(x):
     return "—" if x is None else f"{x:.2f}×"
 
 
+def case_steal(case):
+    """The highest host steal of any renderer's round in a case (None: not measured); three.js's
+    one round is not merged, and keeps its `host_steal`."""
+    rounds = lambda rep: rep.get("host_steal_rounds") or [rep[k] for k in ["host_steal"] if k in rep]  # noqa: E731
+    shares = [x for r in RENDERERS if case.get(r) for x in rounds(case[r])]
+    return max(shares) if shares else None
+
+
+def fmt_share(x):
+    return "—" if x is None else f"{100 * x:.0f} %"
+
+
 def fmt_range(xs):
     return "—" if not xs else f"{min(xs):.2f}–{max(xs):.2f}×"
 
@@ -505,8 +575,8 @@ def tables(res):
     base = res.get("shadekit_baseline_rss_bytes") or 0
     lines.append("| scene | size | triangles | shadekit ms | shadekit 1 thr ms | llvmpipe ms | three.js/SwiftShader ms "
                  "| llvmpipe ÷ shadekit | by round | swiftshader ÷ shadekit | 1→N speed-up | machine's 1→N: arithmetic "
-                 "| memory |")
-    lines.append("|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|")
+                 "| memory | host steal |")
+    lines.append("|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|")
     for c in res["cases"]:
         sk, sk1, lp, tj = (c.get(k) for k in ["shadekit", "shadekit-1", "llvmpipe", "threejs"])
         tj_cell = "n/a¹" if c["shading"] == "gouraud" and "threejs" in res["settings"]["renderers"] else fmt_ms(tj)
@@ -514,7 +584,8 @@ def tables(res):
                      f"| {fmt_ms(lp)} | {tj_cell} | {fmt_ratio(ratio(lp, sk))} | {fmt_range(round_ratios(lp, sk))} "
                      f"| {fmt_ratio(ratio(tj, sk))} "
                      f"| {fmt_ratio(ratio(sk1, sk))} "
-                     + "".join(f"| {fmt_ratio(machine_speedup(sk1, key))} " for key in MACHINE) + "|")
+                     + "".join(f"| {fmt_ratio(machine_speedup(sk1, key))} " for key in MACHINE)
+                     + f"| {fmt_share(case_steal(c))} |")
     threads = next((c["shadekit"].get("threads") for c in res["cases"] if c.get("shadekit") and "threads" in c["shadekit"]), None)
     lines.append("")
     st = res["settings"]
@@ -531,6 +602,11 @@ def tables(res):
                  "speed-up of arithmetic alone (eight independent chains per thread, no memory traffic) and of reading an "
                  "8 MiB buffer (each thread its slice), both N× on N free cores with caches of their own; the median of 15 "
                  "pairs each.")
+    retaken = sum(c[r].get("retaken", 0) for c in res["cases"] for r in RENDERERS if c.get(r))
+    lines.append(f"host steal: the most of the CPUs' time the hypervisor gave to something else during any one round of "
+                 f"the case (any renderer's; /proc/stat's steal). A round with over {100 * STEAL_LIMIT:.0f} % is taken again, "
+                 f"up to {RETAKES} times, keeping the least-stolen attempt: {retaken} "
+                 f"{'round was' if retaken == 1 else 'rounds were'} taken again in this run.")
     lines.append("¹ three.js has no Gouraud shading for MeshPhongMaterial: skipped (shadekit draws the native scene with "
                  "`\"shading\": \"gouraud\"`, llvmpipe lights per vertex).")
     lines.extend(stage_table(res["cases"]))
@@ -709,24 +785,25 @@ def measure(a, argv, exe, t_start, phases, t):
                         continue
                     if r == "shadekit":
                         png = pictures / f"{name}-shadekit.png" if keep else None
-                        rounds[r].append(shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, a.warmup_ms))
+                        rounds[r].append(take_round(lambda: shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup,
+                                                                               a.warmup_ms)))
                         if png:
                             # The picture from a run of its own, so that the PNG encoder's memory is
                             # not in the timed run's peak RSS.
                             shadekit_bench_rss(exe, sk_file, sk_cam, w, h, 1, 0, 0, png=png)
                             pngs["shadekit"] = png
                     elif r == "shadekit-1":
-                        rep = shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, a.warmup_ms, threads=1)
+                        rep = take_round(lambda: shadekit_bench_rss(exe, sk_file, sk_cam, w, h, a.frames, a.warmup, a.warmup_ms,
+                                                                    threads=1))
                         machine = run_probe(probe)
                         if machine is not None and "error" not in rep:
                             rep.update(machine)
                         rounds[r].append(rep)
                     elif r == "llvmpipe":
                         png = pictures / f"{name}-llvmpipe.png" if keep else None
-                        rep = peers["llvmpipe"].request({"header": str(SCENES / s["files"]["llvmpipe"]), "camera": camera,
-                                                         "width": w, "height": h, "frames": a.frames, "warmup": a.warmup,
-                                                         "warmup_ms": a.warmup_ms, "png": str(png) if png else None})
-                        rounds[r].append(rep if rep.pop("ok") else {"error": rep.get("error")})
+                        req = {"header": str(SCENES / s["files"]["llvmpipe"]), "camera": camera, "width": w, "height": h,
+                               "frames": a.frames, "warmup": a.warmup, "warmup_ms": a.warmup_ms, "png": str(png) if png else None}
+                        rounds[r].append(take_round(lambda: peer_report(peers["llvmpipe"].request(req))))
                         if png:
                             pngs["llvmpipe"] = png
             for r, reports in rounds.items():
@@ -776,10 +853,11 @@ def measure_threejs(peer, scene, camera, w, h, a, want_png, png):
     `want_png`, its last frame saved as `png` (named in the report's "picture")."""
     if scene is None:
         return None
-    rep = peer.request({"scene": scene, "camera": camera, "width": w, "height": h, "frames": a.frames,
-                        "warmup": a.warmup, "warmup_ms": a.warmup_ms, "capture": want_png})
-    if not rep.pop("ok"):
-        return {"error": rep.get("error")}
+    req = {"scene": scene, "camera": camera, "width": w, "height": h, "frames": a.frames, "warmup": a.warmup,
+           "warmup_ms": a.warmup_ms, "capture": want_png}
+    rep = take_round(lambda: peer_report(peer.request(req)))
+    if "error" in rep:
+        return rep
     image = rep.pop("image", None)
     if image:
         import base64
@@ -791,6 +869,11 @@ def measure_threejs(peer, scene, camera, w, h, a, want_png, png):
         Image.fromarray(np.ascontiguousarray(rgba[:, :, :3]), "RGB").save(png)
         rep["picture"] = png
     return rep
+
+
+def peer_report(rep):
+    """A peer's answer as a round's report: without its "ok", or only the error."""
+    return rep if rep.pop("ok") else {"error": rep.get("error")}
 
 
 def one_round_is_enough(report):
@@ -830,6 +913,12 @@ def merge_rounds(reports):
         if machine and len(machine) == len(reports):
             merged[key] = round(statistics.median(machine), 4)
             merged[f"{key}_rounds"] = machine
+    # The host's steal in each kept round, and the rounds taken again for it (take_round).
+    steal = [r["host_steal"] for r in reports if "host_steal" in r]
+    merged.pop("host_steal", None)
+    if steal and len(steal) == len(reports):
+        merged["host_steal_rounds"] = steal
+    merged["retaken"] = sum(r.get("retaken", 0) for r in reports)
     stages = [r["stages_ms"] for r in reports if "stages_ms" in r]
     merged.pop("stages_ms", None)
     if len(stages) == len(reports):

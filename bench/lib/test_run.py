@@ -7,6 +7,7 @@ scripts/test.sh does.
 
 import contextlib
 import io
+import tempfile
 import unittest
 
 import run
@@ -137,12 +138,70 @@ class Rounds(unittest.TestCase):
         self.assertEqual(run.fmt_range(None), "—")
 
 
+class HostSteal(unittest.TestCase):
+    def test_the_stolen_share_is_read_from_the_first_line_of_proc_stat(self):
+        with tempfile.TemporaryDirectory() as d:
+            stat = f"{d}/stat"
+            # user nice system idle iowait irq softirq steal guest guest_nice (guest is in user).
+            with open(stat, "w") as f:
+                f.write("cpu  600 10 100 250 20 0 10 10 50 0\ncpu0 300 5 50 125 10 0 5 5 25 0\n")
+            self.assertEqual(run.cpu_ticks(stat), (10, 1000))
+            with open(stat, "w") as f:
+                f.write("cpu  600 10 100 250 20 0 10\n")
+            self.assertIsNone(run.cpu_ticks(stat), "no steal field")
+            self.assertIsNone(run.cpu_ticks(f"{d}/missing"))
+        self.assertEqual(run.steal_share((10, 1000), (40, 1200)), 0.15)
+        self.assertIsNone(run.steal_share(None, (40, 1200)))
+        self.assertIsNone(run.steal_share((10, 1000), (10, 1000)), "no tick passed")
+
+    @staticmethod
+    def attempts(*steal_percent, **report):
+        """take_round over attempts whose host steal is `steal_percent` in turn; (kept report,
+        attempts made)."""
+        readings = iter(t for p in steal_percent for t in ((0, 0), (p, 100)))
+        made = []
+
+        def take():
+            made.append(len(made))
+            return frame(10.0 + len(made), frames=20, warmup_frames=3, **report)
+
+        return run.take_round(take, ticks=lambda: next(readings)), len(made)
+
+    def test_a_round_the_host_stole_little_from_is_kept(self):
+        kept, made = self.attempts(10)
+        self.assertEqual((kept["median_ms"], kept["host_steal"], kept["retaken"], made), (11.0, 0.1, 0, 1))
+
+    def test_a_stolen_round_is_taken_again_and_the_least_stolen_attempt_kept(self):
+        kept, made = self.attempts(30, 4)
+        self.assertEqual((kept["median_ms"], kept["host_steal"], kept["retaken"], made), (12.0, 0.04, 1, 2))
+        # At most RETAKES times: the second of three stolen attempts is the least stolen.
+        kept, made = self.attempts(30, 12, 25, 1)
+        self.assertEqual((kept["median_ms"], kept["host_steal"], kept["retaken"], made), (12.0, 0.12, 2, 3))
+
+    def test_a_long_round_or_an_error_or_no_figure_is_not_taken_again(self):
+        readings = iter([(0, 0), (50, 100)])
+        kept = run.take_round(lambda: frame(1400.0, frames=20, warmup_frames=3), ticks=lambda: next(readings))
+        self.assertEqual((kept["host_steal"], kept["retaken"]), (0.5, 0))
+        calls = []
+        self.assertEqual(run.take_round(lambda: calls.append(1) or {"error": "lost"}, ticks=lambda: (0, len(calls) * 100)),
+                         {"error": "lost"})
+        self.assertEqual(run.take_round(lambda: frame(5.0), ticks=lambda: None), frame(5.0))
+
+    def test_a_renderers_rounds_keep_their_steal_and_count_the_retakes(self):
+        m = run.merge_rounds([frame(9.0, min_ms=8.0, max_ms=9.5, host_steal=0.02, retaken=1),
+                              frame(5.0, min_ms=4.0, max_ms=6.0, host_steal=0.07),
+                              frame(6.0, min_ms=5.0, max_ms=7.0, host_steal=0.0, retaken=2)])
+        self.assertEqual((m["host_steal_rounds"], m["retaken"]), ([0.02, 0.07, 0.0], 3))
+        self.assertNotIn("host_steal", m)
+        m = run.merge_rounds([frame(9.0, min_ms=8.0, max_ms=9.5, host_steal=0.02), frame(5.0, min_ms=4.0, max_ms=6.0)])
+        self.assertNotIn("host_steal_rounds", m)
+
+
 class Probe(unittest.TestCase):
     def test_the_probe_builds_and_reports_the_median_of_its_pairs(self):
         import json
         import os
         import subprocess
-        import tempfile
 
         cc = run.c_compiler()
         if cc is None:
@@ -172,13 +231,15 @@ def results():
         "scene": "bunny", "width": 1920, "height": 1080, "triangles": 3674, "shading": "phong",
         "vertex_bytes": mib, "frame_bytes": 2 * mib, "budget_bytes": 5 * mib,
         "shadekit": frame(5.0, threads=2, peak_rss_bytes=6 * mib, prepare_ms=2.0, rounds_ms=[5.0, 4.0, 6.0],
+                          host_steal_rounds=[0.01, 0.03, 0.02], retaken=1,
                           stages_ms={"vertex": 0.02, "setup": 0.05, "vertex_lighting": 0.0, "binning": 0.04,
                                      "tiles": 4.7, "other": 0.01}),
         "shadekit-1": frame(9.5, machine_speedup=1.97, machine_memory_speedup=1.42,
                             stages_ms={"vertex": 0.03, "setup": 0.09, "vertex_lighting": 0.0, "binning": 0.07,
                                        "tiles": 9.2, "other": 0.01}),
-        "llvmpipe": frame(15.0, upload_ms=1.0, first_frame_ms=30.0, rounds_ms=[15.0, 14.0, 21.0]),
-        "threejs": frame(30.0, fetch_ms=10.0, parse_ms=5.0, first_frame_ms=80.0),
+        "llvmpipe": frame(15.0, upload_ms=1.0, first_frame_ms=30.0, rounds_ms=[15.0, 14.0, 21.0],
+                          host_steal_rounds=[0.0, 0.094, 0.02]),
+        "threejs": frame(30.0, fetch_ms=10.0, parse_ms=5.0, first_frame_ms=80.0, host_steal=0.06),
     }
     gouraud = {
         "scene": "bunny-gouraud", "width": 512, "height": 512, "triangles": 3674, "shading": "gouraud",
@@ -210,17 +271,24 @@ class Tables(unittest.TestCase):
     def test_a_case_row_has_each_renderers_time_and_the_ratios_to_shadekit(self):
         timing, memory = self.row("| bunny | 1920×1080 |")
         self.assertEqual(timing, ["bunny", "1920×1080", "3.7 k", "5.00", "9.50", "15.0", "30.0", "3.00×", "3.00–3.50×",
-                                  "6.00×", "1.90×", "1.97×", "1.42×"])
+                                  "6.00×", "1.90×", "1.97×", "1.42×", "9 %"])
         # Net of the process's own 2 MiB: 4 MiB, within the 5 MiB budget.
         self.assertEqual(memory[5:10], ["6.0 (4.0)", "yes", "2.0", "1.0 + 30.0", "15.0 + 80.0"])
 
     def test_gouraud_has_no_threejs_time_and_an_error_is_reported(self):
         timing, memory = self.row("| bunny-gouraud | 512×512 |")
         self.assertEqual(timing[5:10], ["error", "n/a¹", "—", "—", "—"])
-        self.assertEqual(timing[10:13], ["1.80×", "—", "—"])
+        self.assertEqual(timing[10:14], ["1.80×", "—", "—", "—"])
         # 7 − 2 = 5 MiB net against a 4 MiB budget.
         self.assertEqual(memory[5:7], ["7.0 (5.0)", "**no**"])
         self.assertIn("- bunny-gouraud 512x512 llvmpipe: context lost", self.md)
+
+    def test_the_host_steal_of_a_case_is_its_most_stolen_round(self):
+        case = results()["cases"][0]
+        self.assertEqual(run.case_steal(case), 0.094)
+        case["threejs"]["host_steal"] = 0.11  # three.js's one round, not merged
+        self.assertEqual(run.case_steal(case), 0.11)
+        self.assertIsNone(run.case_steal(results()["cases"][1]))
 
     def test_the_1080p_frames_stages_with_all_threads_and_one(self):
         header = self.md.index("| scene | vertex | set-up | vertex lighting | binning | tiles | other |")
@@ -237,6 +305,7 @@ class Tables(unittest.TestCase):
         self.assertIn("median 8.3 ms (min 7.9, max 10.6) over 20 runs", text)
         self.assertIn("shadekit = all threads (2)", text)
         self.assertIn("the median of 3 rounds' medians", text)
+        self.assertIn("1 round was taken again in this run", text)
         self.assertEqual(self.md[-1], "- a note")
 
 
