@@ -506,9 +506,14 @@ def fmt_ms(r):
 
 
 def ratio(a, b):
+    """a's time over b's. For two renderers timed in the same rounds, taken in turn, the median of
+    the rounds' ratios: each pairs two times taken seconds apart, so the machine's drift from
+    round to round cancels (a ratio of the two medians can pair one's fast round with the
+    other's slow one). Otherwise (three.js, one round) the ratio of the two medians."""
     if not a or not b or "error" in a or "error" in b or not b["median_ms"]:
         return None
-    return a["median_ms"] / b["median_ms"]
+    by_round = round_ratios(a, b)
+    return statistics.median(by_round) if by_round else a["median_ms"] / b["median_ms"]
 
 
 def machine_speedup(one_thread, key):
@@ -596,7 +601,9 @@ def tables(res):
         lines.append(f"shadekit (both columns) and llvmpipe: the median of {rounds} rounds' medians, the rounds taken in turn "
                      f"within each case (one round where a renderer's first took over {LONG_ROUND_S} s of frames); \"by round\": the "
                      "lowest and highest llvmpipe ÷ shadekit of one round's two times (how far the machine moved during the "
-                     "case). three.js/SwiftShader: one round.")
+                     "case). three.js/SwiftShader: one round. A ratio of two renderers timed in the same rounds (llvmpipe ÷ "
+                     "shadekit, 1→N) is the median of the rounds' ratios, so that the drift between rounds cancels; the others "
+                     "are ratios of the medians.")
     lines.append("1→N speed-up: shadekit 1 thr ÷ shadekit. machine's 1→N: what this machine gave any program at that "
                  "moment, timed by bench/lib/probe.c right after each one-thread round (the median of the rounds'): the "
                  "speed-up of arithmetic alone (eight independent chains per thread, no memory traffic) and of reading an "

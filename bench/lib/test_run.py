@@ -56,6 +56,16 @@ class Ratios(unittest.TestCase):
         self.assertAlmostEqual(run.ratio(frame(30.0), frame(10.0)), 3.0)
         self.assertEqual(run.fmt_ratio(run.ratio(frame(30.0), frame(10.0))), "3.00×")
 
+    def test_renderers_timed_in_the_same_rounds_are_compared_round_by_round(self):
+        # The 23:41 run's sphere-250k at 1080p: shadekit fast in two rounds, llvmpipe slow in two
+        # others. The rounds' ratios are 3.38, 6.30 and 3.08: their median, not 75.0 ÷ 11.9.
+        sk = frame(11.911, rounds_ms=[11.77, 11.911, 24.499])
+        lp = frame(75.038, rounds_ms=[39.829, 75.038, 75.533])
+        self.assertAlmostEqual(run.ratio(lp, sk), 39.829 / 11.77)
+        # One round of either (three.js, a long llvmpipe case): the ratio of the medians.
+        self.assertAlmostEqual(run.ratio(frame(100.0), sk), 100.0 / 11.911)
+        self.assertAlmostEqual(run.ratio(frame(2000.0, rounds_ms=[2000.0]), sk), 2000.0 / 11.911)
+
     def test_no_ratio_without_both_times(self):
         for a, b in ((None, frame(1.0)), (frame(1.0), None), ({"error": "x"}, frame(1.0)), (frame(1.0), frame(0.0))):
             self.assertIsNone(run.ratio(a, b))
@@ -270,7 +280,8 @@ class Tables(unittest.TestCase):
 
     def test_a_case_row_has_each_renderers_time_and_the_ratios_to_shadekit(self):
         timing, memory = self.row("| bunny | 1920×1080 |")
-        self.assertEqual(timing, ["bunny", "1920×1080", "3.7 k", "5.00", "9.50", "15.0", "30.0", "3.00×", "3.00–3.50×",
+        # llvmpipe ÷ shadekit round by round: 3.00, 3.50 and 3.50, whose median is 3.50.
+        self.assertEqual(timing, ["bunny", "1920×1080", "3.7 k", "5.00", "9.50", "15.0", "30.0", "3.50×", "3.00–3.50×",
                                   "6.00×", "1.90×", "1.97×", "1.42×", "9 %"])
         # Net of the process's own 2 MiB: 4 MiB, within the 5 MiB budget.
         self.assertEqual(memory[5:10], ["6.0 (4.0)", "yes", "2.0", "1.0 + 30.0", "15.0 + 80.0"])
