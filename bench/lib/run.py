@@ -529,8 +529,10 @@ def fmt_ratio(x):
 def case_steal(case):
     """The highest host steal of any renderer's round in a case (None: not measured); three.js's
     one round is not merged, and keeps its `host_steal`."""
-    rounds = lambda rep: rep.get("host_steal_rounds") or [rep[k] for k in ["host_steal"] if k in rep]  # noqa: E731
-    shares = [x for r in RENDERERS if case.get(r) for x in rounds(case[r])]
+    shares = []
+    for rep in (case.get(r) for r in RENDERERS):
+        if rep:
+            shares += rep.get("host_steal_rounds") or ([rep["host_steal"]] if "host_steal" in rep else [])
     return max(shares) if shares else None
 
 
@@ -604,7 +606,7 @@ def tables(res):
                      "case). three.js/SwiftShader: one round. A ratio of two renderers timed in the same rounds (llvmpipe ÷ "
                      "shadekit, 1→N) is the median of the rounds' ratios, so that the drift between rounds cancels; the others "
                      "are ratios of the medians.")
-    lines.append("1→N speed-up: shadekit 1 thr ÷ shadekit. machine's 1→N: what this machine gave any program at that "
+    lines.append("1→N speed-up: shadekit 1 thr ÷ shadekit, round by round as above. machine's 1→N: what this machine gave any program at that "
                  "moment, timed by bench/lib/probe.c right after each one-thread round (the median of the rounds'): the "
                  "speed-up of arithmetic alone (eight independent chains per thread, no memory traffic) and of reading an "
                  "8 MiB buffer (each thread its slice), both N× on N free cores with caches of their own; the median of 15 "

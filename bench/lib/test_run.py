@@ -192,9 +192,11 @@ class HostSteal(unittest.TestCase):
         readings = iter([(0, 0), (50, 100)])
         kept = run.take_round(lambda: frame(1400.0, frames=20, warmup_frames=3), ticks=lambda: next(readings))
         self.assertEqual((kept["host_steal"], kept["retaken"]), (0.5, 0))
+        # An error is the round at once, however much was stolen (half the ticks here).
         calls = []
-        self.assertEqual(run.take_round(lambda: calls.append(1) or {"error": "lost"}, ticks=lambda: (0, len(calls) * 100)),
-                         {"error": "lost"})
+        self.assertEqual(run.take_round(lambda: calls.append(1) or {"error": "lost"},
+                                        ticks=lambda: (len(calls) * 50, len(calls) * 100)), {"error": "lost"})
+        self.assertEqual(len(calls), 1)
         self.assertEqual(run.take_round(lambda: frame(5.0), ticks=lambda: None), frame(5.0))
 
     def test_a_renderers_rounds_keep_their_steal_and_count_the_retakes(self):
