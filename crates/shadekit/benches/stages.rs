@@ -14,7 +14,7 @@ use shadekit::raster::tile::TileVisibility;
 use shadekit::raster::vertex::{transform, VertexOutput, VertexTransform};
 use shadekit::render::{RenderOptions, Renderer};
 use shadekit::scene::*;
-use shadekit::shading::lanes::{shade_lanes, Lanes, BATCH};
+use shadekit::shading::lanes::{shade_lanes, Lanes, LightTerms, BATCH};
 use shadekit::shading::{shade, LightSet, SurfaceMaterial, SurfacePoint};
 
 const W: u32 = 1920;
@@ -134,13 +134,14 @@ fn stages(c: &mut Criterion) {
         })
     });
     c.bench_function("shade 4096 points in lanes of 64 (threejs phong, 3 lights)", |b| {
+        let mut terms = LightTerms::default();
         b.iter(|| {
             for chunk in points.chunks(BATCH) {
                 let mut lanes = Lanes::<BATCH>::default();
                 for p in chunk {
                     lanes.push(&material, p);
                 }
-                shade_lanes(LightingModel::ThreeJs, &lights, &mut lanes);
+                shade_lanes(LightingModel::ThreeJs, &lights, &mut lanes, &mut terms);
                 black_box(&lanes);
             }
         })

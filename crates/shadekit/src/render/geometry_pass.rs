@@ -13,7 +13,7 @@ use crate::raster::setup::{setup_projected, setup_triangle, DrawSetup, RasterTri
 use crate::raster::triangles::{Chunked, MAX_CHUNK_LEN};
 use crate::raster::vertex::{refill, transform, VertexOutput, VertexTransform};
 use crate::scene::{LightingModel, Side};
-use crate::shading::lanes::{shade_lanes, simd_dispatch, Lanes, Soa3, BATCH};
+use crate::shading::lanes::{shade_lanes, simd_dispatch, Lanes, LightTerms, Soa3, BATCH};
 use crate::shading::{shade, Components, SurfacePoint};
 use glam::Vec3;
 use rayon::prelude::*;
@@ -210,10 +210,11 @@ impl Prepared<'_> {
                 let chunk = item_size(positions.len(), LIGHT_CHUNK);
                 lit.par_chunks_mut(chunk).zip(used.par_chunks(chunk)).enumerate().for_each(|(c, (lit, used))| {
                     let mut lanes = Lanes::<BATCH>::default();
+                    let mut terms = LightTerms::default();
                     lanes.fill_material(0..BATCH, material);
                     // The batch's vertices, as indices into the mesh.
                     let mut vertices = [0usize; BATCH];
-                    let flush = |lanes: &mut Lanes<BATCH>, vertices: &[usize], lit: &mut [VertexLight]| {
+                    let mut flush = |lanes: &mut Lanes<BATCH>, vertices: &[usize], lit: &mut [VertexLight]| {
                         match &out.view_normal {
                             Some(stored) => {
                                 for (k, &i) in vertices.iter().enumerate() {
@@ -232,7 +233,7 @@ impl Prepared<'_> {
                             None => lanes.base_color.fill(0..vertices.len(), material.color),
                         }
                         lanes.len = vertices.len();
-                        shade_lanes(self.model, &self.lights, lanes);
+                        shade_lanes(self.model, &self.lights, lanes, &mut terms);
                         for (k, &i) in vertices.iter().enumerate() {
                             let (ambient, diffuse, specular) =
                                 (lanes.ambient.get(k), lanes.diffuse.get(k), lanes.specular.get(k));

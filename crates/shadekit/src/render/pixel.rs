@@ -27,7 +27,7 @@ use crate::raster::setup::RasterTriangle;
 use crate::raster::triangles::TriangleList;
 use crate::raster::SUBPIXEL_ONE;
 use crate::scene::LightingModel;
-use crate::shading::lanes::{shade_lanes, simd_dispatch, Lanes, Soa3, BATCH};
+use crate::shading::lanes::{shade_lanes, simd_dispatch, Lanes, LightTerms, Soa3, BATCH};
 use crate::shading::{Components, SurfaceMaterial};
 use glam::{Vec3, Vec3A};
 
@@ -404,7 +404,7 @@ impl Prepared<'_> {
         assert!(batch.is_gathered(), "every queued lane interpolated before lighting");
         if batch.kind == BatchKind::Lit {
             finish_lit(&mut batch.unfinished, &mut batch.lanes);
-            shade_lanes(self.model, &self.lights, &mut batch.lanes);
+            shade_lanes(self.model, &self.lights, &mut batch.lanes, &mut batch.terms);
         }
     }
 
@@ -839,6 +839,8 @@ const CHUNK_STEPS: [f32; QUEUE_CHUNK] = {
 pub struct LitBatch {
     pub kind: BatchKind,
     pub lanes: Lanes<BATCH>,
+    /// The lighting kernel's scratch.
+    terms: LightTerms<BATCH>,
     /// What [`finish_lit`] does to the lanes of a lit batch before they are lit.
     unfinished: Unfinished,
     at: PixelCoords,
@@ -862,6 +864,7 @@ impl Default for LitBatch {
         LitBatch {
             kind: BatchKind::Lit,
             lanes: Lanes::default(),
+            terms: LightTerms::default(),
             unfinished: Unfinished::default(),
             at: PixelCoords { x: [0.0; BATCH + QUEUE_CHUNK], y: [0.0; BATCH + QUEUE_CHUNK] },
             gathered: 0,

@@ -163,6 +163,22 @@ impl<const N: usize> Lanes<N> {
     }
 }
 
+/// What a kernel keeps of each lane between its passes over one light (the light's colour
+/// there, its angles, whether it reaches the lane): scratch the caller keeps from batch to
+/// batch. Each kernel writes every lane's entries for a light before it reads any, so what
+/// they held before never reaches a result and they are not cleared (zeroing them per batch,
+/// 2.7 KB for 128 lanes, had been 1.5 % of a lit bunny frame).
+pub struct LightTerms<const N: usize> {
+    pub(super) threejs: threejs::DirectTerms<N>,
+    pub(super) textbook: textbook::Incident<N>,
+}
+
+impl<const N: usize> Default for LightTerms<N> {
+    fn default() -> Self {
+        LightTerms { threejs: threejs::DirectTerms::ZERO, textbook: textbook::Incident::ZERO }
+    }
+}
+
 /// Lanes `shininess_powers` raises at a time (16: 8 or 32 are far slower, bench/NOTES.md).
 pub const POW_CHUNK: usize = 16;
 
@@ -203,6 +219,27 @@ pub(crate) fn shininess_powers<const N: usize>(b: &Lanes<N>, x: &[f32; N], lanes
         }
     }
     powers
+}
+
+/// The whole exponent every lane of `b` has (stale lanes included), if they have one: a batch of
+/// one material, most often. The kernels then raise every chunk by [`pow_whole_uniform`] with
+/// it, skipping [`shininess_powers`]' look at each chunk's exponents for each light (3 % of a
+/// bunny frame); a lane's power is the same bits either way.
+#[inline(always)]
+pub(crate) fn uniform_whole_exponent<const N: usize>(b: &Lanes<N>) -> Option<u32> {
+    let n = b.whole_shininess[0];
+    let uniform = b.whole_shininess.iter().fold(true, |all, &m| all & (m == n));
+    (uniform & (n != 0)).then_some(n)
+}
+
+/// `x[i]^shininess[i]` of lanes `lanes` (at most [`POW_CHUNK`]), every lane's whole exponent
+/// being `n` ([`uniform_whole_exponent`]): [`shininess_powers`]' result, without its look at
+/// the lanes' exponents.
+#[inline(always)]
+pub(crate) fn uniform_powers<const N: usize>(x: &[f32; N], lanes: Range<usize>, n: u32) -> [f32; POW_CHUNK] {
+    let mut base = [0.0f32; POW_CHUNK];
+    base[..lanes.len()].copy_from_slice(&x[lanes]);
+    pow_whole_uniform(base, n)
 }
 
 /// `pow(x[i], shininess[i])` of lanes `lanes` into `powers` (entry `i − start`). A function,
@@ -261,22 +298,23 @@ macro_rules! simd_dispatch {
 pub(crate) use simd_dispatch;
 
 /// Shades every lane with `model` (the kernel compiled for the best instruction set here).
-pub fn shade_lanes(model: LightingModel, lights: &LightSet, lanes: &mut Lanes<BATCH>) {
+/// `terms` is the kernel's scratch ([`LightTerms`]), kept by the caller.
+pub fn shade_lanes(model: LightingModel, lights: &LightSet, lanes: &mut Lanes<BATCH>, terms: &mut LightTerms<BATCH>) {
     match model {
-        LightingModel::Textbook => textbook_lanes(lights, lanes),
-        LightingModel::ThreeJs => threejs_lanes(lights, lanes),
+        LightingModel::Textbook => textbook_lanes(lights, lanes, terms),
+        LightingModel::ThreeJs => threejs_lanes(lights, lanes, terms),
     }
 }
 
 simd_dispatch! {
-    fn threejs_lanes(lights: &LightSet, lanes: &mut Lanes<BATCH>) {
-        threejs::shade_lanes(lights, lanes)
+    fn threejs_lanes(lights: &LightSet, lanes: &mut Lanes<BATCH>, terms: &mut LightTerms<BATCH>) {
+        threejs::shade_lanes(lights, lanes, &mut terms.threejs)
     }
 }
 
 simd_dispatch! {
-    fn textbook_lanes(lights: &LightSet, lanes: &mut Lanes<BATCH>) {
-        textbook::shade_lanes(lights, lanes)
+    fn textbook_lanes(lights: &LightSet, lanes: &mut Lanes<BATCH>, terms: &mut LightTerms<BATCH>) {
+        textbook::shade_lanes(lights, lanes, &mut terms.textbook)
     }
 }
 
@@ -284,9 +322,10 @@ simd_dispatch! {
 pub fn shade_one(model: LightingModel, m: &SurfaceMaterial, lights: &LightSet, p: &SurfacePoint) -> Components {
     let mut lanes = Lanes::<1>::default();
     lanes.push(m, p);
+    let mut terms = LightTerms::<1>::default();
     match model {
-        LightingModel::Textbook => textbook::shade_lanes(lights, &mut lanes),
-        LightingModel::ThreeJs => threejs::shade_lanes(lights, &mut lanes),
+        LightingModel::Textbook => textbook::shade_lanes(lights, &mut lanes, &mut terms.textbook),
+        LightingModel::ThreeJs => threejs::shade_lanes(lights, &mut lanes, &mut terms.threejs),
     }
     lanes.components(0, m.emissive)
 }
@@ -335,8 +374,8 @@ mod tests {
     }
 
     /// A full batch of random points and materials: Phong and Lambert, whole and fractional
-    /// exponents mixed.
-    fn random_batch(rng: &mut Rng) -> (Lanes<BATCH>, Vec<(SurfaceMaterial, SurfacePoint)>) {
+    /// exponents mixed — or, with `shininess`, every lane Phong with that exponent.
+    fn random_batch(rng: &mut Rng, shininess: Option<f32>) -> (Lanes<BATCH>, Vec<(SurfaceMaterial, SurfacePoint)>) {
         let mut lanes = Lanes::<BATCH>::default();
         let mut inputs = Vec::new();
         while !lanes.is_full() {
@@ -349,6 +388,10 @@ mod tests {
                 ka: rng.next(),
                 kd: rng.next(),
                 ks: rng.next(),
+            };
+            let m = match shininess {
+                Some(shininess) => SurfaceMaterial { kind: MaterialKind::Phong, shininess, ..m },
+                None => m,
             };
             let position = rng.vec(-3.0, 3.0) - Vec3::Z * 4.0;
             let p = SurfacePoint {
@@ -379,12 +422,19 @@ mod tests {
 
     #[test]
     fn a_batch_gives_each_point_the_bits_of_the_one_point_kernel() {
+        // A point alone has one whole exponent (when it has one), so the one-point kernel raises
+        // by it without looking at the lanes' exponents, while a batch of mixed materials looks
+        // at each chunk's; a batch of one whole exponent raises as the point does.
         let mut rng = Rng(11);
         for model in [LightingModel::ThreeJs, LightingModel::Textbook] {
             let set = lights(model);
-            for _ in 0..40 {
-                let (mut lanes, inputs) = random_batch(&mut rng);
-                shade_lanes(model, &set, &mut lanes);
+            // (every lane's exponent, the batch's one whole exponent)
+            let cases = [(None, None), (Some(30.0), Some(30)), (Some(7.0), Some(7)), (Some(12.5), None)];
+            for k in 0..40 {
+                let (shininess, whole) = cases[k % cases.len()];
+                let (mut lanes, inputs) = random_batch(&mut rng, shininess);
+                assert_eq!(uniform_whole_exponent(&lanes), whole);
+                shade_lanes(model, &set, &mut lanes, &mut LightTerms::default());
                 for (i, (m, p)) in inputs.iter().enumerate() {
                     let one = shade_one(model, m, &set, p);
                     let batch = lanes.components(i, m.emissive);
@@ -402,11 +452,17 @@ mod tests {
         }
     }
 
+    impl<const N: usize> LightTerms<N> {
+        fn poisoned() -> Self {
+            LightTerms { threejs: threejs::DirectTerms::poisoned(), textbook: textbook::Incident::poisoned() }
+        }
+    }
+
     #[test]
-    fn what_the_outputs_held_before_does_not_reach_the_results() {
+    fn what_the_outputs_and_the_scratch_held_before_do_not_reach_the_results() {
         // The kernels start their sums at +0 without clearing the outputs first (the first
-        // direct light adds to +0): lanes holding NaN from an earlier batch give the same bits
-        // as fresh ones — with many lights, with one directional light (chunks of lanes facing
+        // direct light adds to +0), and never clear their scratch: lanes and scratch holding
+        // NaN from an earlier batch give the same bits as fresh ones — with many lights, with one directional light (chunks of lanes facing
         // away from it are skipped), and with no direct light at all.
         let mut rng = Rng(23);
         let one_directional = LightSet {
@@ -418,7 +474,7 @@ mod tests {
         for model in [LightingModel::ThreeJs, LightingModel::Textbook] {
             for set in [lights(model), one_directional.clone(), ambient_only.clone()] {
                 for _ in 0..10 {
-                    let (mut fresh, _) = random_batch(&mut rng);
+                    let (mut fresh, _) = random_batch(&mut rng, None);
                     // Lanes 16..32 face away from the directional light: a whole skipped chunk.
                     for i in 16..32 {
                         fresh.normal.set(i, -Vec3::Y);
@@ -427,8 +483,10 @@ mod tests {
                     for out in [&mut stale.ambient, &mut stale.diffuse, &mut stale.specular] {
                         out.fill(0..BATCH, Vec3::NAN);
                     }
-                    shade_lanes(model, &set, &mut fresh);
-                    shade_lanes(model, &set, &mut stale);
+                    shade_lanes(model, &set, &mut fresh, &mut LightTerms::default());
+                    // Stale scratch too: the kernels' per-light terms are never read before
+                    // they are written.
+                    shade_lanes(model, &set, &mut stale, &mut LightTerms::poisoned());
                     assert_eq!(output_bits(&stale), output_bits(&fresh), "{model:?}");
                 }
             }

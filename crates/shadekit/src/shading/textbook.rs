@@ -8,7 +8,9 @@
 //! ```
 //! Nothing is decoded, encoded or clamped here; resolve clips the sum per channel.
 
-use super::lanes::{by_first, shade_one, shininess_powers, sum_so_far, Lanes, Soa3, POW_CHUNK};
+use super::lanes::{
+    by_first, shade_one, shininess_powers, sum_so_far, uniform_powers, uniform_whole_exponent, Lanes, Soa3, POW_CHUNK,
+};
 use super::lights::{with_attenuation, LightSet, SurfaceMaterial};
 use super::{spot_factor, Components, SurfacePoint};
 use crate::scene::{LightingModel, MaterialKind};
@@ -17,7 +19,7 @@ use glam::Vec3;
 /// What one light leaves of each lane for [`add_direct`]: its radiance there, N·L, whether the lane gets anything of it (`lit`: N·L > 0 — or NaN, the
 /// scalar rule being `N·L ≤ 0 → nothing` — and the light reaches it, which outside a spot's
 /// cone it does not), and `max(0, R·V)`.
-struct Incident<const N: usize> {
+pub(crate) struct Incident<const N: usize> {
     radiance: Soa3<N>,
     nl: [f32; N],
     lit: [bool; N],
@@ -25,7 +27,15 @@ struct Incident<const N: usize> {
 }
 
 impl<const N: usize> Incident<N> {
-    const ZERO: Self = Incident { radiance: Soa3::ZERO, nl: [0.0; N], lit: [false; N], rv: [0.0; N] };
+    pub(super) const ZERO: Self = Incident { radiance: Soa3::ZERO, nl: [0.0; N], lit: [false; N], rv: [0.0; N] };
+
+    /// An incident light no lane could have left: NaN everywhere, every lane lit (for the
+    /// tests that the kernel never reads what the scratch held before).
+    #[cfg(test)]
+    pub(super) fn poisoned() -> Self {
+        let nan = [f32::NAN; N];
+        Incident { radiance: Soa3 { x: nan, y: nan, z: nan }, nl: nan, lit: [true; N], rv: nan }
+    }
 
     /// Records lane `i`'s light, unit `l` toward it, with R = 2(N·L)N − L.
     #[inline(always)]
@@ -44,16 +54,20 @@ impl<const N: usize> Incident<N> {
 /// Adds every lane's share of the light `t` was filled for: first the `max(0, R·V)^α` of
 /// each chunk of lanes that has a lit one (a chunk with none adds nothing, whatever its
 /// powers: a surface's back to a light comes in whole patches), then the terms of the lit
-/// lanes (to +0 for the kernel's first direct light, `FIRST`).
+/// lanes (to +0 for the kernel's first direct light, `FIRST`). `uniform`: the lanes' one whole
+/// exponent, when they share one ([`uniform_whole_exponent`]).
 #[inline(always)]
-fn add_direct<const N: usize, const FIRST: bool>(b: &mut Lanes<N>, t: &Incident<N>) {
+fn add_direct<const N: usize, const FIRST: bool>(b: &mut Lanes<N>, t: &Incident<N>, uniform: Option<u32>) {
     let mut powers = [0.0f32; N];
     for start in (0..N).step_by(POW_CHUNK) {
         let lanes = start..(start + POW_CHUNK).min(N);
         if !t.lit[lanes.clone()].iter().fold(false, |any, &lit| any | lit) {
             continue;
         }
-        let chunk = shininess_powers(b, &t.rv, lanes.clone());
+        let chunk = match uniform {
+            Some(n) => uniform_powers(&t.rv, lanes.clone(), n),
+            None => shininess_powers(b, &t.rv, lanes.clone()),
+        };
         powers[lanes.clone()].copy_from_slice(&chunk[..lanes.len()]);
     }
     for (i, &power) in powers.iter().enumerate() {
@@ -71,9 +85,10 @@ fn add_direct<const N: usize, const FIRST: bool>(b: &mut Lanes<N>, t: &Incident<
 }
 
 /// The kernel: lights outside (directional, point, spot, as the lecture lists them), lanes
-/// inside.
+/// inside. `t` is scratch ([`super::lanes::LightTerms`]): each light overwrites every lane's
+/// entry before [`add_direct`] reads it.
 #[inline(always)]
-pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>) {
+pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>, t: &mut Incident<N>) {
     // The ambient light: the ambient sum plus each hemisphere.
     for i in 0..N {
         b.ambient.set(i, lights.ambient);
@@ -85,13 +100,13 @@ pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>) {
         }
     }
     // The direct sums start at +0: the first direct light adds its terms to +0.
-    let mut t = Incident::ZERO;
+    let uniform = uniform_whole_exponent(b);
     let mut first = true;
     for d in &lights.directionals {
         for i in 0..N {
             t.set(b, i, d.direction, d.color, true);
         }
-        by_first!(first, add_direct(b, &t));
+        by_first!(first, add_direct(b, t, uniform));
         first = false;
     }
     for pt in &lights.points {
@@ -102,7 +117,7 @@ pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>) {
                 t.set(b, i, to_light / dist, pt.color * attenuation(dist), true);
             }
         });
-        by_first!(first, add_direct(b, &t));
+        by_first!(first, add_direct(b, t, uniform));
         first = false;
     }
     for s in &lights.spots {
@@ -115,7 +130,7 @@ pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>) {
                 t.set(b, i, l, s.color * attenuation(dist) * cone, cone > 0.0);
             }
         });
-        by_first!(first, add_direct(b, &t));
+        by_first!(first, add_direct(b, t, uniform));
         first = false;
     }
     if first {

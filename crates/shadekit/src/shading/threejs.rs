@@ -7,7 +7,9 @@
 //! [`Components`] as ambient = indirect diffuse, diffuse = direct diffuse,
 //! specular = direct specular, emissive = total emissive radiance.
 
-use super::lanes::{by_first, shade_one, shininess_powers, sum_so_far, Lanes, Soa3, POW_CHUNK};
+use super::lanes::{
+    by_first, shade_one, shininess_powers, sum_so_far, uniform_powers, uniform_whole_exponent, Lanes, Soa3, POW_CHUNK,
+};
 use super::lights::{with_attenuation, DirectionalLight, LightSet, PointLight, SpotLight, SurfaceMaterial};
 use super::transcendental::exp2_within_160;
 use super::{Components, SurfacePoint};
@@ -30,7 +32,7 @@ fn fresnel(f0: Vec3, vh: f32) -> Vec3 {
 /// its `pow` and `exp2`. In one loop the f64 polynomials' constants did not fit in the vector
 /// registers next to everything else and were reloaded each time; split, each loop keeps its
 /// own. Each lane gets the same operations either way.
-struct DirectTerms<const N: usize> {
+pub(crate) struct DirectTerms<const N: usize> {
     irradiance: Soa3<N>,
     nh: [f32; N],
     vh: [f32; N],
@@ -38,7 +40,15 @@ struct DirectTerms<const N: usize> {
 }
 
 impl<const N: usize> DirectTerms<N> {
-    const ZERO: Self = DirectTerms { irradiance: Soa3::ZERO, nh: [0.0; N], vh: [0.0; N], on: [false; N] };
+    pub(super) const ZERO: Self = DirectTerms { irradiance: Soa3::ZERO, nh: [0.0; N], vh: [0.0; N], on: [false; N] };
+
+    /// Terms no lane could have left: NaN everywhere, every lane reached (for the tests that
+    /// the kernel never reads what the scratch held before).
+    #[cfg(test)]
+    pub(super) fn poisoned() -> Self {
+        let nan = [f32::NAN; N];
+        DirectTerms { irradiance: Soa3 { x: nan, y: nan, z: nan }, nh: nan, vh: nan, on: [true; N] }
+    }
 }
 
 /// Adds lane `i`'s diffuse share of one direct light (unit `l` toward it, `color` attenuated)
@@ -97,9 +107,10 @@ fn adds_nothing<const N: usize>(b: &Lanes<N>, t: &DirectTerms<N>, i: usize) -> b
 /// Blinn-Phong `F(VH) · (s/2 + 1)/π · NH^s / 4` times the irradiance. A chunk of lanes that
 /// all face away from the light is skipped ([`adds_nothing`]): the `pow` and `exp2` are most
 /// of the kernel, and a surface's back to a light comes in whole patches (where the light is
-/// the first, `FIRST`, the chunk's sums are set to +0 instead).
+/// the first, `FIRST`, the chunk's sums are set to +0 instead). `uniform`: the lanes' one
+/// whole exponent, when they share one ([`uniform_whole_exponent`]).
 #[inline(always)]
-fn add_specular<const N: usize, const FIRST: bool>(b: &mut Lanes<N>, t: &DirectTerms<N>) {
+fn add_specular<const N: usize, const FIRST: bool>(b: &mut Lanes<N>, t: &DirectTerms<N>, uniform: Option<u32>) {
     for start in (0..N).step_by(SKIP_CHUNK) {
         let lanes = start..(start + SKIP_CHUNK).min(N);
         if lanes.clone().fold(true, |all, i| all & adds_nothing(b, t, i)) {
@@ -108,7 +119,10 @@ fn add_specular<const N: usize, const FIRST: bool>(b: &mut Lanes<N>, t: &DirectT
             }
             continue;
         }
-        let powers = shininess_powers(b, &t.nh, lanes.clone());
+        let powers = match uniform {
+            Some(n) => uniform_powers(&t.nh, lanes.clone(), n),
+            None => shininess_powers(b, &t.nh, lanes.clone()),
+        };
         for i in lanes {
             let shininess = b.shininess[i];
             let g = 0.25;
@@ -171,23 +185,26 @@ fn directional_terms<const N: usize, const FIRST: bool>(
 /// that adds nothing to a lane adds +0 to its sums, which keeps their bits: a round-to-nearest
 /// sum of which one operand is not −0 is never −0. (Storing back a choice between the old and
 /// the new sum instead is compiled to masked stores, which are slow on AMD's Zen.)
+///
+/// `t` is scratch ([`super::lanes::LightTerms`]): each light's terms overwrite it, lane by lane,
+/// before its lobe pass reads them.
 #[inline(always)]
-pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>) {
-    let mut t = DirectTerms::ZERO;
+pub(crate) fn shade_lanes<const N: usize>(lights: &LightSet, b: &mut Lanes<N>, t: &mut DirectTerms<N>) {
+    let uniform = uniform_whole_exponent(b);
     let mut first = true;
     for pt in &lights.points {
-        with_attenuation!(pt.falloff, |attenuation| by_first!(first, point_terms(b, &mut t, pt, attenuation)));
-        by_first!(first, add_specular(b, &t));
+        with_attenuation!(pt.falloff, |attenuation| by_first!(first, point_terms(b, t, pt, attenuation)));
+        by_first!(first, add_specular(b, t, uniform));
         first = false;
     }
     for s in &lights.spots {
-        with_attenuation!(s.falloff, |attenuation| by_first!(first, spot_terms(b, &mut t, s, attenuation)));
-        by_first!(first, add_specular(b, &t));
+        with_attenuation!(s.falloff, |attenuation| by_first!(first, spot_terms(b, t, s, attenuation)));
+        by_first!(first, add_specular(b, t, uniform));
         first = false;
     }
     for dl in &lights.directionals {
-        by_first!(first, directional_terms(b, &mut t, dl));
-        by_first!(first, add_specular(b, &t));
+        by_first!(first, directional_terms(b, t, dl));
+        by_first!(first, add_specular(b, t, uniform));
         first = false;
     }
     if first {
@@ -274,10 +291,15 @@ mod tests {
             let ds = plain.specular.get(i);
             plain.specular.set(i, if t.on[i] { ds + specular } else { ds });
         }
-        let mut skipped = b.clone();
-        add_specular::<64, false>(&mut skipped, t);
         let bits = |l: &Lanes<64>| (0..64).map(|i| l.specular.get(i).to_array().map(f32::to_bits)).collect::<Vec<_>>();
+        // With the lanes' shared exponent, as the kernel passes it, and without (each chunk's
+        // exponents looked at).
+        let mut skipped = b.clone();
+        add_specular::<64, false>(&mut skipped, t, uniform_whole_exponent(b));
         assert_eq!(bits(&skipped), bits(&plain));
+        let mut chunked = b.clone();
+        add_specular::<64, false>(&mut chunked, t, None);
+        assert_eq!(bits(&chunked), bits(&plain));
         skipped
     }
 
@@ -335,6 +357,15 @@ mod tests {
         b.whole_shininess = b.shininess.map(whole_exponent);
         b.lobe_bounded = std::array::from_fn(|i| lobe_is_bounded(b.shininess[i], b.specular_color.get(i)));
         same_bits_as_the_plain_loop(&b, &t);
+        // One whole exponent in every lane (one material): raised without looking at each
+        // chunk's exponents — 1, three.js's default 30, the bench's 50, the largest.
+        for n in [1.0, 30.0, 50.0, 1023.0] {
+            b.shininess = [n; 64];
+            b.whole_shininess = b.shininess.map(whole_exponent);
+            b.lobe_bounded = std::array::from_fn(|i| lobe_is_bounded(b.shininess[i], b.specular_color.get(i)));
+            assert_eq!(uniform_whole_exponent(&b), Some(n as u32));
+            same_bits_as_the_plain_loop(&b, &t);
+        }
     }
 
     #[test]
