@@ -202,7 +202,10 @@ fn copy_short(dst: &mut [u8], src: &[u8]) {
     }
     match n {
         0 => {}
-        1..=3 => dst.copy_from_slice(src),
+        // A run of one pixel (3 bytes), most runs of a million-triangle mesh, too: as a
+        // `copy_from_slice` of 1 to 3 bytes it was a `memcpy` call (1–1.5 % of such a frame).
+        1 => two!(1),
+        2..=3 => two!(2),
         4..=7 => two!(4),
         8..=15 => two!(8),
         16..=31 => two!(16),
