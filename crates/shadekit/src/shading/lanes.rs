@@ -187,11 +187,23 @@ pub const POW_CHUNK: usize = 16;
 /// to [`WHOLE_MAX`](super::transcendental::WHOLE_MAX) (three.js's default 30 and most scenes'),
 /// else by [`pow`]. Each lane gets the function its own exponent picks; a chunk whose lanes
 /// all pick one computes only that one. The binary powering runs over the lanes as arrays
-/// (bits outside, lanes inside), so it vectorises.
+/// (bits outside, lanes inside), so it vectorises. `uniform`: every lane's whole exponent, when
+/// the kernel has found that they share one ([`uniform_whole_exponent`]); the chunk is then
+/// raised by it straight away, without looking at the lanes' exponents.
 #[inline(always)]
-pub(crate) fn shininess_powers<const N: usize>(b: &Lanes<N>, x: &[f32; N], lanes: Range<usize>) -> [f32; POW_CHUNK] {
+pub(crate) fn shininess_powers<const N: usize>(
+    b: &Lanes<N>,
+    x: &[f32; N],
+    lanes: Range<usize>,
+    uniform: Option<u32>,
+) -> [f32; POW_CHUNK] {
     let start = lanes.start;
     assert!(lanes.len() <= POW_CHUNK);
+    if let Some(n) = uniform {
+        let mut base = [0.0f32; POW_CHUNK];
+        base[..lanes.len()].copy_from_slice(&x[lanes]);
+        return pow_whole_uniform(base, n);
+    }
     let mut whole = [0u32; POW_CHUNK];
     let mut base = [0.0f32; POW_CHUNK];
     let (mut all, mut any, mut widest) = (true, false, 0u32);
@@ -222,24 +234,14 @@ pub(crate) fn shininess_powers<const N: usize>(b: &Lanes<N>, x: &[f32; N], lanes
 }
 
 /// The whole exponent every lane of `b` has (stale lanes included), if they have one: a batch of
-/// one material, most often. The kernels then raise every chunk by [`pow_whole_uniform`] with
-/// it, skipping [`shininess_powers`]' look at each chunk's exponents for each light (3 % of a
-/// bunny frame); a lane's power is the same bits either way.
+/// one material, most often. The kernels find it once per batch and pass it to
+/// [`shininess_powers`], which then skips its look at each chunk's exponents for each light (3 %
+/// of a bunny frame); a lane's power is the same bits either way.
 #[inline(always)]
 pub(crate) fn uniform_whole_exponent<const N: usize>(b: &Lanes<N>) -> Option<u32> {
     let n = b.whole_shininess[0];
     let uniform = b.whole_shininess.iter().fold(true, |all, &m| all & (m == n));
     (uniform & (n != 0)).then_some(n)
-}
-
-/// `x[i]^shininess[i]` of lanes `lanes` (at most [`POW_CHUNK`]), every lane's whole exponent
-/// being `n` ([`uniform_whole_exponent`]): [`shininess_powers`]' result, without its look at
-/// the lanes' exponents.
-#[inline(always)]
-pub(crate) fn uniform_powers<const N: usize>(x: &[f32; N], lanes: Range<usize>, n: u32) -> [f32; POW_CHUNK] {
-    let mut base = [0.0f32; POW_CHUNK];
-    base[..lanes.len()].copy_from_slice(&x[lanes]);
-    pow_whole_uniform(base, n)
 }
 
 /// `pow(x[i], shininess[i])` of lanes `lanes` into `powers` (entry `i − start`). A function,

@@ -8,9 +8,7 @@
 //! ```
 //! Nothing is decoded, encoded or clamped here; resolve clips the sum per channel.
 
-use super::lanes::{
-    by_first, shade_one, shininess_powers, sum_so_far, uniform_powers, uniform_whole_exponent, Lanes, Soa3, POW_CHUNK,
-};
+use super::lanes::{by_first, shade_one, shininess_powers, sum_so_far, uniform_whole_exponent, Lanes, Soa3, POW_CHUNK};
 use super::lights::{with_attenuation, LightSet, SurfaceMaterial};
 use super::{spot_factor, Components, SurfacePoint};
 use crate::scene::{LightingModel, MaterialKind};
@@ -64,10 +62,7 @@ fn add_direct<const N: usize, const FIRST: bool>(b: &mut Lanes<N>, t: &Incident<
         if !t.lit[lanes.clone()].iter().fold(false, |any, &lit| any | lit) {
             continue;
         }
-        let chunk = match uniform {
-            Some(n) => uniform_powers(&t.rv, lanes.clone(), n),
-            None => shininess_powers(b, &t.rv, lanes.clone()),
-        };
+        let chunk = shininess_powers(b, &t.rv, lanes.clone(), uniform);
         powers[lanes.clone()].copy_from_slice(&chunk[..lanes.len()]);
     }
     for (i, &power) in powers.iter().enumerate() {

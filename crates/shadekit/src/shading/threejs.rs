@@ -7,9 +7,7 @@
 //! [`Components`] as ambient = indirect diffuse, diffuse = direct diffuse,
 //! specular = direct specular, emissive = total emissive radiance.
 
-use super::lanes::{
-    by_first, shade_one, shininess_powers, sum_so_far, uniform_powers, uniform_whole_exponent, Lanes, Soa3, POW_CHUNK,
-};
+use super::lanes::{by_first, shade_one, shininess_powers, sum_so_far, uniform_whole_exponent, Lanes, Soa3, POW_CHUNK};
 use super::lights::{with_attenuation, DirectionalLight, LightSet, PointLight, SpotLight, SurfaceMaterial};
 use super::transcendental::exp2_within_160;
 use super::{Components, SurfacePoint};
@@ -119,10 +117,7 @@ fn add_specular<const N: usize, const FIRST: bool>(b: &mut Lanes<N>, t: &DirectT
             }
             continue;
         }
-        let powers = match uniform {
-            Some(n) => uniform_powers(&t.nh, lanes.clone(), n),
-            None => shininess_powers(b, &t.nh, lanes.clone()),
-        };
+        let powers = shininess_powers(b, &t.nh, lanes.clone(), uniform);
         for i in lanes {
             let shininess = b.shininess[i];
             let g = 0.25;
