@@ -23,7 +23,7 @@ use crate::raster::tile::{TileVisibility, NO_TRIANGLE};
 use crate::raster::TILE_SIZE;
 use crate::scene::Scene;
 use prepare::Prepared;
-use resolve::AovValue;
+use resolve::{AovValue, LANE_BYTES};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use timing::Stopwatch;
@@ -181,6 +181,73 @@ fn run_starts(row: &[u32]) -> u64 {
         starts |= differs << (k * CHUNK);
     }
     starts
+}
+
+crate::shading::lanes::simd_dispatch! {
+    /// Copies each run's bytes from `src`, a lit batch's colours packed lane after lane (the
+    /// runs' lanes in order, from lane 0), to its pixels in `color`, the band's rows of `stride`
+    /// pixels from row `y0`. With AVX-512 a run is one masked store of 64 bytes (up to 21
+    /// pixels; three for up to 64), whose size does not depend on the run's length, where
+    /// [`copy_short`]'s size classes were a branch that mispredicts on a mesh of runs of mixed
+    /// lengths (bunny-gouraud 1080p 4 % faster; bench/NOTES.md); elsewhere, and where the band
+    /// has fewer than 192 bytes past a run's start, [`copy_short`].
+    fn copy_runs(runs: &[(u32, u32, u32)], src: &[u8; LANE_BYTES], color: &mut [u8], y0: u32, stride: usize) {
+        let mut lane = 0;
+        for &(x0, y, count) in runs {
+            let (from, n) = (3 * lane, 3 * count as usize);
+            lane += count as usize;
+            let at = ((y - y0) as usize * stride + x0 as usize) * 3;
+            multiversion::target::match_target! {
+                "x86_64+avx512bw" => {
+                    if let Some(dst) = color.get_mut(at..at + MAX_RUN_BYTES) {
+                        let src = src[from..from + MAX_RUN_BYTES].try_into().expect("the lanes' padding");
+                        copy_masked(dst.try_into().expect("MAX_RUN_BYTES"), src, n);
+                        continue;
+                    }
+                }
+                _ => {}
+            }
+            copy_short(&mut color[at..at + n], &src[from..from + n]);
+        }
+    }
+}
+
+/// The most bytes a run has: a tile row's pixels (a batch splits longer runs, and a run never
+/// leaves its tile).
+const MAX_RUN_BYTES: usize = 3 * TILE_SIZE as usize;
+
+/// 0, 1, …, [`MAX_RUN_BYTES`] − 1, as bytes: each byte's index, compared with a run's length.
+const BYTE_INDEX: [u8; MAX_RUN_BYTES] = {
+    let mut index = [0; MAX_RUN_BYTES];
+    let mut i = 0;
+    while i < MAX_RUN_BYTES {
+        index[i] = i as u8;
+        i += 1;
+    }
+    index
+};
+const _: () = assert!(MAX_RUN_BYTES <= 256, "byte indices fit a u8");
+
+/// `dst[..n].copy_from_slice(&src[..n])` as conditional stores of whole arrays, which AVX-512BW
+/// compiles to masked stores (`vmovdqu8` under a mask from one byte compare per 64 bytes): the
+/// first 64 bytes always, the other 128 only for a run longer than 64 bytes. The index is a
+/// byte, so that the mask is made of byte compares, not eight of 64-bit indices.
+#[inline(always)]
+fn copy_masked(dst: &mut [u8; MAX_RUN_BYTES], src: &[u8; MAX_RUN_BYTES], n: usize) {
+    assert!(n <= MAX_RUN_BYTES, "a run within its tile row");
+    // At most 192: a byte. (A run of 192 bytes makes n = 192, below 256.)
+    let n_byte = n as u8;
+    let mut copy = |bytes: std::ops::Range<usize>| {
+        for j in bytes {
+            if BYTE_INDEX[j] < n_byte {
+                dst[j] = src[j];
+            }
+        }
+    };
+    copy(0..64);
+    if n > 64 {
+        copy(64..MAX_RUN_BYTES);
+    }
 }
 
 /// `dst.copy_from_slice(src)` for the bytes of a run (up to 255 of them, a batch's longest
@@ -594,10 +661,7 @@ impl<'s> Renderer<'s> {
             // No sample to build.
             p.encode_lanes(batch, bytes);
             let bytes = &*bytes;
-            for (first, x0, y, count) in batch.runs() {
-                let row = (y - band.y0) as usize * stride + x0 as usize;
-                copy_short(&mut band.color[row * 3..(row + count) * 3], bytes.run(first..first + count));
-            }
+            copy_runs(batch.run_list(), &bytes.rgb, band.color, band.y0, stride);
             // Lanes with a non-finite sum are rare: found by one pass over the batch.
             if !bytes.finite[..batch.len()].iter().fold(true, |all, &f| all & f) {
                 for (first, x0, y, count) in batch.runs() {
@@ -657,7 +721,7 @@ impl<'s> Renderer<'s> {
 
 #[cfg(test)]
 mod tests {
-    use super::{copy_short, group_by_position, run_starts, BackgroundFill, QueuedRun};
+    use super::{copy_runs, copy_short, group_by_position, run_starts, BackgroundFill, QueuedRun, LANE_BYTES};
 
     #[test]
     fn runs_are_grouped_by_position_in_position_order_keeping_their_order() {
@@ -679,6 +743,39 @@ mod tests {
             let expected: Vec<u8> = rgb.iter().copied().cycle().take(pixels * 3).collect();
             assert_eq!(&out[..pixels * 3], &expected[..], "{pixels} pixels");
             assert_eq!(out[pixels * 3], 0xAA, "{pixels} pixels: nothing past the end written");
+        }
+    }
+
+    /// Every run length of a tile row (1 to 64 pixels), from every lane a batch can start it at
+    /// in turn, over a band of three rows of 100 pixels: at the band's start, mid-row, and ending
+    /// at its last pixel (fewer than 192 bytes left: `copy_short`'s path); each run's bytes land
+    /// at its pixels and no other byte changes (the masked stores write nothing past a run).
+    #[test]
+    fn copied_runs_write_their_pixels_and_nothing_else() {
+        const STRIDE: usize = 100;
+        let src: [u8; LANE_BYTES] = std::array::from_fn(|i| (i * 7 + 3) as u8);
+        for count in 1..=64u32 {
+            let places = [(0, 0), (17, 1), (36, 2), (STRIDE as u32 - count, 2)];
+            let mut lane = 0;
+            let mut runs = Vec::new();
+            for (x0, y) in places {
+                if lane + count as usize > 128 {
+                    break;
+                }
+                runs.push((x0, y + 5, count));
+                lane += count as usize;
+            }
+            let mut color = vec![0xEEu8; 3 * STRIDE * 3];
+            copy_runs(&runs, &src, &mut color, 5, STRIDE);
+            let mut expected = vec![0xEEu8; 3 * STRIDE * 3];
+            let mut lane = 0;
+            for &(x0, y, n) in &runs {
+                let at = 3 * ((y - 5) as usize * STRIDE + x0 as usize);
+                let n = 3 * n as usize;
+                expected[at..at + n].copy_from_slice(&src[3 * lane..3 * lane + n]);
+                lane += n / 3;
+            }
+            assert_eq!(color, expected, "runs of {count} pixels");
         }
     }
 

@@ -951,6 +951,12 @@ impl LitBatch {
     }
 
     /// The batch's runs as `(first lane, x0, y, count)`.
+    /// The row runs the lanes came from, in lane order: `(x0, y, count)` (the first run's
+    /// lanes from lane 0, each next run's after them).
+    pub fn run_list(&self) -> &[(u32, u32, u32)] {
+        &self.runs
+    }
+
     pub fn runs(&self) -> impl Iterator<Item = (usize, u32, u32, usize)> + '_ {
         self.runs.iter().scan(0, |lane, &(x0, y, count)| {
             let first = *lane;

@@ -112,25 +112,22 @@ impl Prepared<'_> {
 
 /// A lit batch's resolved colours, packed RGB lane after lane as the image stores them (so a
 /// run's pixels are one copy), and whether each lane's sum is finite (a non-finite lane is
-/// black).
+/// black). `rgb` has a tile row's bytes past the last lane, so that a copy of a tile row's
+/// length from any lane stays in bounds (the masked copies of `copy_runs` read that much).
 pub struct LaneBytes {
-    pub rgb: [u8; 3 * BATCH],
+    pub rgb: [u8; LANE_BYTES],
     pub finite: [bool; BATCH],
 }
 
+/// [`LaneBytes::rgb`]'s length: the lanes' bytes and a tile row's after them.
+pub const LANE_BYTES: usize = 3 * BATCH + 3 * crate::raster::TILE_SIZE as usize;
+
 impl Default for LaneBytes {
     fn default() -> Self {
-        LaneBytes { rgb: [0; 3 * BATCH], finite: [false; BATCH] }
+        LaneBytes { rgb: [0; LANE_BYTES], finite: [false; BATCH] }
     }
 }
 
-impl LaneBytes {
-    /// Lanes `lanes`' colours, packed RGB.
-    #[inline]
-    pub fn run(&self, lanes: std::ops::Range<usize>) -> &[u8] {
-        &self.rgb[lanes.start * 3..lanes.end * 3]
-    }
-}
 
 /// The output chains of [`Prepared::output_bytes`].
 #[derive(Clone, Copy)]
