@@ -11,6 +11,7 @@ pub mod color;
 pub mod geometry;
 pub mod image;
 pub mod io;
+pub mod parallel;
 pub mod raster;
 pub mod render;
 pub mod scene;

@@ -9,7 +9,7 @@
 use super::setup::RasterTriangle;
 use super::triangles::{Chunked, TriangleList};
 use super::TILE_SIZE;
-use rayon::prelude::*;
+use crate::parallel::{for_each_part, map_parts};
 
 /// The one tile the triangle's pixel bounds lie in, where they lie in one (most triangles of a
 /// big mesh do).
@@ -69,51 +69,50 @@ impl Bins {
         let tiles = (tiles_x * tiles_y) as usize;
         // Per chunk: its ids grouped by tile (a counting sort, which keeps id order within a
         // tile), and where each tile's group starts.
-        let sorted: Vec<(Vec<u32>, Vec<u32>)> = triangles
-            .chunks()
-            .par_iter()
-            .enumerate()
-            .map(|(c, chunk)| {
-                // The first pass keeps each triangle's one tile (or MANY_TILES), so that the
-                // second does not find most triangles' bounds again.
-                let mut start = vec![0u32; tiles + 1];
-                let mut one = Vec::with_capacity(chunk.len());
-                for t in chunk {
-                    let tile = one_tile(t, tiles_x, tiles_y);
-                    match tile {
-                        Some(tile) => start[tile as usize + 1] += 1,
-                        None => for_each_tile(t, tiles_x, tiles_y, |tile| start[tile + 1] += 1),
-                    }
-                    one.push(tile.unwrap_or(MANY_TILES));
+        let sorted: Vec<(Vec<u32>, Vec<u32>)> = map_parts(triangles.chunks().iter().collect(), |c, chunk| {
+            // The first pass keeps each triangle's one tile (or MANY_TILES), so that the
+            // second does not find most triangles' bounds again.
+            let mut start = vec![0u32; tiles + 1];
+            let mut one = Vec::with_capacity(chunk.len());
+            for t in chunk {
+                let tile = one_tile(t, tiles_x, tiles_y);
+                match tile {
+                    Some(tile) => start[tile as usize + 1] += 1,
+                    None => for_each_tile(t, tiles_x, tiles_y, |tile| start[tile + 1] += 1),
                 }
-                for tile in 0..tiles {
-                    start[tile + 1] += start[tile];
+                one.push(tile.unwrap_or(MANY_TILES));
+            }
+            for tile in 0..tiles {
+                start[tile + 1] += start[tile];
+            }
+            let mut next = start.clone();
+            let mut ids = vec![0u32; start[tiles] as usize];
+            let mut add = |tile: usize, id: u32| {
+                ids[next[tile] as usize] = id;
+                next[tile] += 1;
+            };
+            for (i, (t, &tile)) in chunk.iter().zip(&one).enumerate() {
+                let id = Chunked::id(c, i);
+                if tile != MANY_TILES {
+                    add(tile as usize, id);
+                } else {
+                    for_each_tile(t, tiles_x, tiles_y, |tile| add(tile, id));
                 }
-                let mut next = start.clone();
-                let mut ids = vec![0u32; start[tiles] as usize];
-                let mut add = |tile: usize, id: u32| {
-                    ids[next[tile] as usize] = id;
-                    next[tile] += 1;
-                };
-                for (i, (t, &tile)) in chunk.iter().zip(&one).enumerate() {
-                    let id = Chunked::id(c, i);
-                    if tile != MANY_TILES {
-                        add(tile as usize, id);
-                    } else {
-                        for_each_tile(t, tiles_x, tiles_y, |tile| add(tile, id));
-                    }
-                }
-                (ids, start)
-            })
-            .collect();
+            }
+            (ids, start)
+        });
         lists.resize_with(tiles, Vec::new);
-        let merge = |(tile, list): (usize, &mut Vec<u32>)| {
-            list.clear();
-            for (ids, start) in &sorted {
-                list.extend_from_slice(&ids[start[tile] as usize..start[tile + 1] as usize]);
+        // Each tile's list from the chunks' groups, a row of tiles per item.
+        let merge = |row: usize, lists: &mut [Vec<u32>]| {
+            for (k, list) in lists.iter_mut().enumerate() {
+                let tile = row * tiles_x as usize + k;
+                list.clear();
+                for (ids, start) in &sorted {
+                    list.extend_from_slice(&ids[start[tile] as usize..start[tile + 1] as usize]);
+                }
             }
         };
-        lists.par_iter_mut().enumerate().for_each(merge);
+        for_each_part(lists.chunks_mut(tiles_x as usize).collect(), merge);
         Bins { tiles_x, tiles_y, lists }
     }
 

@@ -10,9 +10,9 @@
 //! is 16 bytes per vertex smaller for it.
 
 use super::setup::{project_vertex_xyzw, ProjectedVertex, Viewport};
+use crate::parallel::for_each_part;
 use crate::shading::lanes::simd_dispatch;
 use glam::{Mat3, Mat4, Vec3, Vec4};
-use rayon::prelude::*;
 
 /// The transformed vertices of one draw.
 #[derive(Clone, Debug, Default)]
@@ -121,23 +121,18 @@ pub fn transform(
     refill(&mut out.screen, n, ProjectedVertex::default());
     if view {
         refill(&mut out.view_position, n, Vec3::ZERO);
-        out.view_position
-            .par_chunks_mut(CHUNK)
-            .zip(out.screen.par_chunks_mut(CHUNK))
-            .zip(positions.par_chunks(CHUNK))
-            .for_each(|((vp, sp), ps)| project_chunk(m, viewport, ps, vp, sp));
+        let parts = out.view_position.chunks_mut(CHUNK).zip(out.screen.chunks_mut(CHUNK)).zip(positions.chunks(CHUNK));
+        for_each_part(parts.collect(), |_, ((vp, sp), ps)| project_chunk(m, viewport, ps, vp, sp));
     } else {
         out.view_position = Vec::new();
-        out.screen
-            .par_chunks_mut(CHUNK)
-            .zip(positions.par_chunks(CHUNK))
-            .for_each(|(sp, ps)| project_chunk(m, viewport, ps, &mut [], sp));
+        let parts = out.screen.chunks_mut(CHUNK).zip(positions.chunks(CHUNK));
+        for_each_part(parts.collect(), |_, (sp, ps)| project_chunk(m, viewport, ps, &mut [], sp));
     }
     match normals.filter(|_| view) {
         Some(ns) => {
             let vn = out.view_normal.get_or_insert_with(Vec::new);
             refill(vn, n, Vec3::ZERO);
-            vn.par_chunks_mut(CHUNK).zip(ns.par_chunks(CHUNK)).for_each(|(vn, ns)| normal_chunk(m, ns, vn));
+            for_each_part(vn.chunks_mut(CHUNK).zip(ns.chunks(CHUNK)).collect(), |_, (vn, ns)| normal_chunk(m, ns, vn));
         }
         None => out.view_normal = None,
     }

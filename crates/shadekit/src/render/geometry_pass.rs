@@ -9,6 +9,7 @@
 
 use super::prepare::{Draw, Mode, Prepared};
 use super::timing::{StageTimes, Stopwatch};
+use crate::parallel::{for_each_part, map_parts};
 use crate::raster::setup::{setup_projected, setup_triangle, DrawSetup, RasterTriangle, Viewport};
 use crate::raster::triangles::{Chunked, MAX_CHUNK_LEN};
 use crate::raster::vertex::{refill, transform, VertexOutput, VertexTransform};
@@ -208,7 +209,7 @@ impl Prepared<'_> {
             let eval = |sign: f32, lit: &mut Vec<VertexLight>, used: &[AtomicBool]| {
                 refill(lit, positions.len(), VertexLight::default());
                 let chunk = item_size(positions.len(), LIGHT_CHUNK);
-                lit.par_chunks_mut(chunk).zip(used.par_chunks(chunk)).enumerate().for_each(|(c, (lit, used))| {
+                for_each_part(lit.chunks_mut(chunk).zip(used.chunks(chunk)).collect(), |c, (lit, used)| {
                     let mut lanes = Lanes::<BATCH>::default();
                     let mut terms = LightTerms::default();
                     lanes.fill_material(0..BATCH, material);
@@ -338,6 +339,9 @@ impl Prepared<'_> {
     ) -> GeometryPass {
         let Recycled { chunks: mut recycled, mut vertices, .. } = recycled;
         vertices.resize_with(self.draws.len(), DrawVertices::default);
+        // Draw by draw as rayon splits them (a scene of many small draws, such as knots-2m's
+        // 2000, would spend more handing them out one at a time); a big draw's chunks within
+        // are shared out (`crate::parallel`).
         self.draws.par_iter().zip(&mut vertices).for_each(|(d, v)| self.vertex_stage(d, keep_geometry, v));
         times.vertex = watch.lap();
         // Set-up work in chunks of `chunk` triangles in (draw, triangle) order, a chunk spanning
@@ -360,10 +364,8 @@ impl Prepared<'_> {
             }
         }
         recycled.resize_with(chunks.len(), Vec::new);
-        let chunks: Vec<Vec<RasterTriangle>> = chunks
-            .into_par_iter()
-            .zip(recycled)
-            .map(|(segments, mut tris)| {
+        let chunks: Vec<Vec<RasterTriangle>> =
+            map_parts(chunks.into_iter().zip(recycled).collect(), |_, (segments, mut tris)| {
                 // Most triangles give one raster triangle (clipping may give more, culling none).
                 tris.clear();
                 tris.reserve(segments.iter().map(|(_, r)| r.len()).sum());
@@ -371,8 +373,7 @@ impl Prepared<'_> {
                     self.setup_range(i, &self.draws[i], &vertices[i], range, &mut tris);
                 }
                 tris
-            })
-            .collect();
+            });
         times.setup = watch.lap();
         // Gouraud vertices are lit once set-up has marked the ones its triangles use.
         self.draws.par_iter().zip(&mut vertices).for_each(|(d, v)| self.light_vertices(d, v));

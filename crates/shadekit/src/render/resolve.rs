@@ -128,7 +128,6 @@ impl Default for LaneBytes {
     }
 }
 
-
 /// The output chains of [`Prepared::output_bytes`].
 #[derive(Clone, Copy)]
 enum Encoding {
