@@ -122,8 +122,8 @@ mod tests {
         }
     }
 
-    /// A thread of the pool that is busy elsewhere the whole time does not hold the loop up:
-    /// this thread runs every item. (Through `par_iter` a stolen half would wait for it.)
+    /// A thread of the pool that never comes for work (busy elsewhere the whole time) does not
+    /// hold the loop up: this thread runs every item, and the helper's call it left queued.
     #[test]
     fn a_busy_thread_is_not_waited_for() {
         let p = pool(2);
