@@ -20,7 +20,7 @@ use std::sync::Mutex;
 /// runs on this thread alone when the pool has one thread or `most` is 1 (one item: no other
 /// thread is asked).
 pub fn share_out(most: usize, participant: impl Fn() + Sync) {
-    let helpers = rayon::current_num_threads().min(most).saturating_sub(1);
+    let helpers = helpers(most);
     if helpers == 0 {
         return participant();
     }
@@ -34,6 +34,12 @@ pub fn share_out(most: usize, participant: impl Fn() + Sync) {
         }
         participant();
     });
+}
+
+/// How many threads besides this one [`share_out`] asks for `most` items' work: none on a
+/// one-thread pool or for one item.
+fn helpers(most: usize) -> usize {
+    rayon::current_num_threads().min(most).saturating_sub(1)
 }
 
 /// Runs `work(i)` once for every `i` in `0..items`, shared out as [`share_out`] says.
@@ -52,6 +58,12 @@ pub fn for_each_index(items: usize, work: impl Fn(usize) + Sync) {
 /// split beforehand (its chunks, zipped with what they read), each taken by the one thread that
 /// takes its index.
 pub fn for_each_part<P: Send>(parts: Vec<P>, f: impl Fn(usize, P) + Sync) {
+    if helpers(parts.len()) == 0 {
+        // This thread alone, in order: no slots to hand the parts out through (a scene of many
+        // one-chunk draws calls this once per draw).
+        parts.into_iter().enumerate().for_each(|(i, part)| f(i, part));
+        return;
+    }
     let slots: Vec<Mutex<Option<P>>> = parts.into_iter().map(|p| Mutex::new(Some(p))).collect();
     for_each_index(slots.len(), |i| {
         let part = take(&slots[i]).expect("each index is taken once");
@@ -62,6 +74,9 @@ pub fn for_each_part<P: Send>(parts: Vec<P>, f: impl Fn(usize, P) + Sync) {
 /// `f(i, part)` for each of `parts`, shared out as [`share_out`] says; the results in the parts'
 /// order.
 pub fn map_parts<P: Send, R: Send>(parts: Vec<P>, f: impl Fn(usize, P) -> R + Sync) -> Vec<R> {
+    if helpers(parts.len()) == 0 {
+        return parts.into_iter().enumerate().map(|(i, part)| f(i, part)).collect();
+    }
     let results: Vec<Mutex<Option<R>>> = parts.iter().map(|_| Mutex::new(None)).collect();
     for_each_part(parts, |i, part| {
         let r = f(i, part);

@@ -103,8 +103,8 @@ impl Bins {
         });
         lists.resize_with(tiles, Vec::new);
         // Each tile's list from the chunks' groups, a row of tiles per item.
-        let merge = |row: usize, lists: &mut [Vec<u32>]| {
-            for (k, list) in lists.iter_mut().enumerate() {
+        let merge = |row: usize, row_lists: &mut [Vec<u32>]| {
+            for (k, list) in row_lists.iter_mut().enumerate() {
                 let tile = row * tiles_x as usize + k;
                 list.clear();
                 for (ids, start) in &sorted {
